@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.20)
+project(dissel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DISSEL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DISSEL_BUILD_TESTS "Build the test suite" ON)
+option(DISSEL_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(DISSEL_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Every dependency is found once, here, from Debian 12 packages.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+if(DISSEL_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(DISSEL_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+endif()
+
+add_library(dissel_warnings INTERFACE)
+target_compile_options(dissel_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(DISSEL_SANITIZE)
+  target_compile_options(dissel_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(dissel_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+
+if(DISSEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DISSEL_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# Install and export, so that a downstream project can find_package(dissel).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS dissel dissel_warnings EXPORT disselTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY lib/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT disselTargets NAMESPACE dissel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
+configure_package_config_file(cmake/disselConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/disselConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/disselConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/disselConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/disselConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
+install(TARGETS dissel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,25 @@
+# Every tests/**/*_test.cpp is one gtest program; its tests are registered with ctest.
+include(GoogleTest)
+file(GLOB_RECURSE DISSEL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER DISSEL_TEST_SOURCES EXCLUDE REGEX "/fuzz/|/bench/")
+add_library(dissel_test_support INTERFACE)
+target_compile_definitions(dissel_test_support INTERFACE
+  DISSEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DISSEL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_include_directories(dissel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+foreach(src ${DISSEL_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE dissel::dissel dissel_test_support dissel_warnings
+                        GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
+
+if(DISSEL_BUILD_BENCHMARKS)
+  file(GLOB DISSEL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${DISSEL_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE dissel::dissel dissel_test_support benchmark::benchmark)
+  endforeach()
+endif()
