@@ -1,0 +1,21 @@
+// The subcommands of the dissel program. Each file registers one family of subcommands on
+// the application; they parse flags, call the library and print. All errors propagate to
+// the single handler in main.cpp.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dissel::cli {
+
+// A subcommand's work, run after parsing succeeds. Returns the process exit code.
+using Action = std::function<int()>;
+
+void register_hydrostatics_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+
+// "0:5:60" (start:step:stop, inclusive) or "0,10,30" → values in degrees.
+std::vector<double> parse_angle_list(const std::string& spec, const std::string& option_name);
+
+}  // namespace dissel::cli

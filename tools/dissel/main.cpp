@@ -1,0 +1,32 @@
+// dissel: the command-line program. One handler here turns every kind of failure into a
+// message on stderr and a non-zero exit code: 2 for bad input (the message names the file,
+// the field or line, what was expected and what was found), 1 for anything else.
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "dissel/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dissel: ship manoeuvring prediction, inverse steering and calibration"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("dissel 0.1.0"));
+  std::vector<std::pair<CLI::App*, dissel::cli::Action>> actions;
+  dissel::cli::register_hydrostatics_commands(app, actions);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const dissel::InputError& e) {
+    std::cerr << "dissel: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dissel: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
