@@ -144,6 +144,8 @@ class Clipper {
         i = next->second;
       }
       if (loop.size() > 1 && (loop.front() - loop.back()).norm() == 0.0) loop.pop_back();
+      // The chain runs clockwise seen from above; the waterplane is reported counter-clockwise.
+      std::reverse(loop.begin(), loop.end());
       if (loop.size() >= 3) loops.push_back(std::move(loop));
     }
     return loops;

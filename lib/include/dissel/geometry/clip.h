@@ -26,7 +26,8 @@ struct WettedFacet {
 
 struct WettedSurface {
   std::vector<WettedFacet> facets;
-  // Closed waterline loops (hull frame); each point lies on a mesh edge. A hull cut once by
+  // Closed waterline loops (hull frame), counter-clockwise seen from above (earth z); each
+  // point lies on a mesh edge. A hull cut once by
   // the surface has one loop; a sonar dome or a bulb breaking the surface adds others.
   std::vector<std::vector<Eigen::Vector3d>> waterline_loops;
 
@@ -40,6 +41,8 @@ WettedSurface clip_below_plane(const TriangleMesh& mesh, const Placement<double>
 
 // Crossings along each edge are found by safeguarded root finding on
 // z(s) - eta(x(s), y(s)) to `tolerance_m`; for a plane eta this equals clip_below_plane.
+// Inside a facet the cut is the straight line between its two edge crossings, so a surface
+// curved on the scale of a facet is followed to within its sag over the facet.
 WettedSurface clip_below_surface(const TriangleMesh& mesh, const Placement<double>& placement,
                                  const SurfaceElevation& eta, double tolerance_m = 1e-9);
 
