@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages dissel needs, only those that are missing.
+# Run as root (or with sudo available). Used by scripts/run.sh and scripts/test.sh.
+set -euo pipefail
+packages=(build-essential cmake pkg-config
+          libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev nlohmann-json3-dev
+          libgtest-dev libcli11-dev libbenchmark-dev
+          clang libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "dissel: installing missing packages: ${missing[*]}" >&2
+if [ "$(id -u)" -eq 0 ]; then sudo=""; elif command -v sudo >/dev/null; then sudo="sudo"; else
+  echo "dissel: not root and no sudo; install these packages first: ${missing[*]}" >&2; exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
