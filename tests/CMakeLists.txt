@@ -15,6 +15,11 @@ foreach(src ${DISSEL_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
+# The fuzz regression test replays the corpus through the fuzzers' own entry points.
+if(TARGET fuzz_regression_test)
+  target_sources(fuzz_regression_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)
+endif()
+
 if(DISSEL_BUILD_BENCHMARKS)
   file(GLOB DISSEL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   foreach(src ${DISSEL_BENCH_SOURCES})
