@@ -45,6 +45,7 @@ void print_rows(const std::vector<std::pair<std::string, std::string>>& rows) {
 }
 
 std::string fixed(double v, int digits) {
+  if (std::abs(v) < 0.5 * std::pow(10.0, -digits)) v = 0.0;  // no "-0.00"
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
   return s.str();

@@ -73,6 +73,88 @@ struct HullSource {
   int wigley_stations = 41, wigley_waterlines = 17;
 };
 
+// ---- Force-model choices and their constants (issue 3). Each model is chosen by name in
+// the ship file's "forces" section; see docs/ship-file.md and docs/simulator.md.
+
+// MMG standard hull model (Yasukawa & Yoshimura 2015), non-dimensional as in MMG:
+// X', Y' = F / (0.5 rho Lpp d U^2), N' = N / (0.5 rho Lpp^2 d U^2), v' = v_m / U, r' = r Lpp / U,
+// with MMG axes (y starboard, z down) and origin at midships. Converted to dissel's frame
+// inside the model only.
+struct MmgHullCoefficients {
+  double r0 = 0, x_vv = 0, x_vr = 0, x_rr = 0, x_vvvv = 0;
+  double y_v = 0, y_r = 0, y_vvv = 0, y_vvr = 0, y_vrr = 0, y_rrr = 0;
+  double n_v = 0, n_r = 0, n_vvv = 0, n_vvr = 0, n_vrr = 0, n_rrr = 0;
+  double m_x = 0, m_y = 0, j_z = 0;  // added mass and added yaw inertia, non-dimensional
+  double draft_m = 0;                // d of the non-dimensionalisation
+  // Height above the baseline at which the hull side force acts (for the heel extension).
+  double side_force_height_m = 0;
+};
+
+struct HullForceSpec {
+  std::string model = "none";  // "none" | "mmg"
+  MmgHullCoefficients mmg;
+};
+
+// MMG standard rudder and propeller-wake constants (Yasukawa & Yoshimura 2015).
+struct MmgRudderConstants {
+  double t_r = 0, a_h = 0, x_h_nd = 0;  // x_h_nd = x'_H (of Lpp, from midships, forward +)
+  double f_alpha = 0;                   // lift gradient [1/rad]
+  double epsilon = 1, kappa = 0.5;      // (1 - w_R)/(1 - w_P); u_R correction
+  double l_r_nd = 0;                    // l'_R, effective longitudinal position for beta_R
+  double gamma_r_minus = 0, gamma_r_plus = 0;
+};
+
+struct RudderModelSpec {
+  // "blocking": the spec's rudder (A0' = A0 - A0e, [BK3]-[BK4], [10]-[12]);
+  // "low_aspect_lift": the paper's empirical c_l = 5.7 alpha_deg pi/180;
+  // "mmg": the MMG standard rudder model.
+  std::string model = "blocking";
+  // Inflow to the rudder: "slipstream" (u_R = k_s u) or "actuator_disk" (momentum theory
+  // from the propeller thrust loading).
+  std::string inflow = "slipstream";
+  double actuator_disk_kappa = 0.5;  // share of the far-wake velocity increase at the rudder
+  MmgRudderConstants mmg;
+};
+
+struct PropulsionSpec {
+  double wake_fraction = 0.0;      // w_P0, straight ahead
+  double thrust_deduction = 0.0;   // t_P
+  // The MMG standard wake model in drift: 1 - w_P = (1 - w_P0)(1 + (1 - exp(-C1 |b|))(C2 - 1)).
+  double wake_c1 = 0.0, wake_c2_plus = 1.0, wake_c2_minus = 1.0;
+  double propeller_x_nd = 0.0;     // x'_P for beta_P = beta - x'_P r'
+};
+
+struct RollDampingSpec {
+  double linear_n_m_s = 0.0;       // K = -b1 p - b2 p |p|
+  double quadratic_n_m_s2 = 0.0;
+  // The turning roll moment [25], C_c1 = m R1 V dtheta*/dt; R1 is the roll lever arm [m]
+  // (positive: the hydrodynamic side force acts below the centre of gravity).
+  bool turning_roll_moment = false;
+  double turning_roll_lever_m = 0.0;
+};
+
+struct HydrostaticsSpec {
+  // "mesh": body-exact restoring from the clipped hull mesh on every step;
+  // "linear": restoring from declared GM and waterplane area (ships without a hull mesh).
+  std::string model = "mesh";
+  double gm_transverse_m = 0.0, gm_longitudinal_m = 0.0, waterplane_area_m2 = 0.0;
+};
+
+struct AddedMassSpec {
+  // Added mass at the centre of gravity, SI, in dissel's frame; zero entries mean none.
+  // The hull model may supply its own (MMG: m_x, m_y, J_z); these add to it.
+  double surge_kg = 0, sway_kg = 0, heave_kg = 0, roll_kg_m2 = 0, pitch_kg_m2 = 0, yaw_kg_m2 = 0;
+};
+
+struct ForcesSpec {
+  HullForceSpec hull;
+  RudderModelSpec rudder;
+  PropulsionSpec propulsion;
+  RollDampingSpec roll_damping;
+  HydrostaticsSpec hydrostatics;
+  AddedMassSpec added_mass;
+};
+
 struct Ship {
   std::string name;
   std::string source_file;  // the JSON file it came from
@@ -86,6 +168,7 @@ struct Ship {
   std::vector<Rudder> rudders;
   std::vector<Propeller> propellers;
   ModelConstants constants;
+  ForcesSpec forces;
 };
 
 }  // namespace dissel

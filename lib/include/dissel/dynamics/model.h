@@ -1,0 +1,40 @@
+// The simulation model: the immutable, SI, ship-frame description that the right-hand side
+// runs on, assembled once from a Ship. It holds the rigid-body and added mass about the
+// centre of gravity, the chosen force models with their constants, and the hydrostatic
+// equilibrium at rest.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "dissel/core/ship.h"
+#include "dissel/dynamics/state.h"
+#include "dissel/forces/hull_models.h"
+
+namespace dissel {
+
+struct SimulationModel {
+  Ship ship;                       // as read; geometry in the hull frame
+  Eigen::Vector3d cog_hull_m;      // centre of gravity in the hull frame
+  double mass_kg = 0.0;
+  Eigen::Vector3d inertia_kg_m2;   // Ixx, Iyy, Izz about the centre of gravity
+  Matrix6d rigid_body_mass;        // M_RB
+  Matrix6d added_mass;             // A, about the centre of gravity
+  Matrix6d mass_matrix_inverse;    // (M_RB + A)^-1
+  HullModel hull_model;
+  ModelParameters<double> parameters;  // the ship file's constants
+  // Rest condition in calm water: earth z of the centre of gravity, heel and trim.
+  double rest_cog_z_m = 0.0;
+  double rest_heel_rad = 0.0;
+  double rest_trim_rad = 0.0;
+  double rest_volume_m3 = 0.0;
+};
+
+// Throws InputError (naming the ship file) for a ship the simulator cannot run, for example
+// a hull model that is not registered or a rudder model that needs data the file lacks.
+SimulationModel build_simulation_model(const Ship& ship);
+
+// The initial state at rest in calm water, moving ahead at `speed_m_s` on heading `heading_rad`.
+StateVector<double> rest_state(const SimulationModel& model, double speed_m_s, double heading_rad);
+
+}  // namespace dissel

@@ -1,0 +1,150 @@
+// The right-hand side of the 6-DOF equations of motion in the ship frame about the centre
+// of gravity ([8], [9]; [15]-[20] are their surge, sway, yaw and roll rows), templated on
+// the scalar. Every force model is evaluated here, once per call, and reported in
+// ForceBreakdown so that the simulator can write the forces it integrated.
+#pragma once
+
+#include <cmath>
+
+#include "dissel/dynamics/model.h"
+#include "dissel/forces/hull_models.h"
+#include "dissel/forces/propeller.h"
+#include "dissel/forces/rudder.h"
+#include "dissel/geometry/submerged.h"
+
+namespace dissel {
+
+template <typename T>
+struct ForceBreakdown {
+  Wrench<T> hydrostatic, hull, rudder, propeller, damping;
+  T rudder_effective_area_m2 = T(0.0);
+  T rudder_angle_of_attack = T(0.0);
+  T submerged_volume_m3 = T(0.0);
+};
+
+template <typename T>
+struct RhsWorkspace {
+  SubmergedWorkspace<T> submerged;
+};
+
+// Gravity plus buoyancy, body-exact: the hull mesh is clipped at the calm free surface in
+// its current attitude and position ("mesh"), or linear restoring from declared GM
+// ("linear", for ships without a mesh).
+template <typename T>
+Wrench<T> hydrostatic_wrench(const SimulationModel& model, const StateVector<T>& x,
+                             const Matrix3<T>& rotation, RhsWorkspace<T>& ws, T* volume_out) {
+  const Ship& ship = model.ship;
+  const double g = ship.water.gravity_m_s2, rho = ship.water.density_kg_m3;
+  const Vector3<T> down_in_ship = rotation.transpose() * Vector3<T>(T(0.0), T(0.0), T(-1.0));
+  Wrench<T> w;
+  if (ship.forces.hydrostatics.model == "linear") {
+    const HydrostaticsSpec& h = ship.forces.hydrostatics;
+    using std::sin;
+    const double weight = model.mass_kg * g;
+    // Buoyancy balances weight at rest; heave, roll and pitch restore linearly about it.
+    const T heave_force = -T(rho * g * h.waterplane_area_m2) * (x(kZ) - T(model.rest_cog_z_m));
+    w.force = -down_in_ship * heave_force;
+    w.moment.x() = -T(weight * h.gm_transverse_m) * sin(x(kRoll) - T(model.rest_heel_rad));
+    w.moment.y() = -T(weight * h.gm_longitudinal_m) * sin(x(kPitch) - T(model.rest_trim_rad));
+    if (volume_out) *volume_out = T(model.rest_volume_m3);
+    return w;
+  }
+  Placement<T> placement;
+  placement.rotation = rotation;
+  const Vector3<T> cog_earth(x(kX), x(kY), x(kZ));
+  placement.translation = cog_earth - rotation * model.cog_hull_m.cast<T>();
+  const SubmergedIntegrals<T> s = integrate_submerged(ship.hull, placement, ws.submerged);
+  if (volume_out) *volume_out = s.volume;
+  const Vector3<T> gravity = T(model.mass_kg * g) * down_in_ship;
+  w.force = gravity;
+  if (value_of(s.volume) <= 0.0) return w;
+  const Vector3<T> buoyancy = -T(rho * g) * s.volume * down_in_ship;
+  const Vector3<T> lever = rotation.transpose() * (s.centre_of_buoyancy() - cog_earth);
+  w.force += buoyancy;
+  w.moment = lever.cross(buoyancy);
+  return w;
+}
+
+// dx/dt at state x under the commands. `breakdown`, when given, receives each force.
+template <typename T>
+StateVector<T> state_derivative(const SimulationModel& model, const ModelParameters<T>& params,
+                                const StateVector<T>& x, const Commands<T>& commands,
+                                RhsWorkspace<T>& ws, ForceBreakdown<T>* breakdown = nullptr) {
+  using std::abs;
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  using std::tanh;
+  const Ship& ship = model.ship;
+  const KinematicState<T> k = kinematic_state(x);
+  const T delta = commands.rudder_angle_prescribed ? commands.rudder_order_rad : x(kRudder);
+
+  T volume = T(0.0);
+  const Wrench<T> hydrostatic = hydrostatic_wrench(model, x, k.rotation, ws, &volume);
+  const HullContext context{ship, model.cog_hull_m};
+  const Wrench<T> hull = evaluate_hull(model.hull_model, context, k);
+  const PropellerOutput<T> prop = propeller_forces(ship, model.cog_hull_m, k, commands.propeller_rps);
+  const RudderOutput<T> rudder = rudder_forces(ship, model.cog_hull_m, params, k, delta, prop);
+
+  Wrench<T> damping;
+  const RollDampingSpec& rd = ship.forces.roll_damping;
+  const T p = x(kP);
+  damping.moment.x() = -T(rd.linear_n_m_s) * p - T(rd.quadratic_n_m_s2) * p * abs(p);
+  if (rd.turning_roll_moment) {
+    // [25] C_c1 = m R1 V dtheta*/dt, with dtheta*/dt taken as the yaw rate (steady turn).
+    damping.moment.x() += T(model.mass_kg * rd.turning_roll_lever_m) * k.speed * x(kR);
+  }
+
+  Wrench<T> total = hydrostatic;
+  total += hull;
+  total += rudder.wrench;
+  total += prop.wrench;
+  total += damping;
+
+  // Rigid-body Coriolis and centripetal terms about the centre of gravity.
+  const Vector3<T>& v = k.velocity;
+  const Vector3<T>& w = k.angular_velocity;
+  const Vector3<T> inertia = model.inertia_kg_m2.cast<T>();
+  const Vector3<T> iw(inertia.x() * w.x(), inertia.y() * w.y(), inertia.z() * w.z());
+  Vector6<T> rhs;
+  rhs << total.force - T(model.mass_kg) * w.cross(v), total.moment - w.cross(iw);
+  const Vector6<T> acceleration = model.mass_matrix_inverse.cast<T>() * rhs;
+
+  StateVector<T> dx;
+  const Vector3<T> position_rate = k.rotation * v;
+  dx(kX) = position_rate.x();
+  dx(kY) = position_rate.y();
+  dx(kZ) = position_rate.z();
+  const T phi = x(kRoll), theta = x(kPitch);
+  dx(kRoll) = w.x() + (w.y() * sin(phi) + w.z() * cos(phi)) * tan(theta);
+  dx(kPitch) = w.y() * cos(phi) - w.z() * sin(phi);
+  dx(kYaw) = (w.y() * sin(phi) + w.z() * cos(phi)) / cos(theta);
+  for (int i = 0; i < 6; ++i) dx(kU + i) = acceleration(i);
+
+  // Steering gear: towards the order at the rate limit (smoothly, time constant 0.2 s).
+  if (commands.rudder_angle_prescribed || ship.rudders.empty()) {
+    dx(kRudder) = T(0.0);
+  } else {
+    const Rudder& gear = ship.rudders.front();
+    T order = commands.rudder_order_rad;
+    if (value_of(order) > gear.max_angle_rad) order = T(gear.max_angle_rad);
+    if (value_of(order) < -gear.max_angle_rad) order = T(-gear.max_angle_rad);
+    const double rate = gear.max_rate_rad_s > 0 ? gear.max_rate_rad_s : 1e3;
+    constexpr double kGearTimeConstant = 0.2;
+    dx(kRudder) = T(rate) * tanh((order - x(kRudder)) / T(rate * kGearTimeConstant));
+  }
+
+  if (breakdown) {
+    breakdown->hydrostatic = hydrostatic;
+    breakdown->hull = hull;
+    breakdown->rudder = rudder.wrench;
+    breakdown->propeller = prop.wrench;
+    breakdown->damping = damping;
+    breakdown->rudder_effective_area_m2 = rudder.effective_area_m2;
+    breakdown->rudder_angle_of_attack = rudder.angle_of_attack;
+    breakdown->submerged_volume_m3 = volume;
+  }
+  return dx;
+}
+
+}  // namespace dissel

@@ -1,0 +1,107 @@
+// Hull force models behind one interface. A model gives the hull's force and moment (ship
+// frame, about the centre of gravity) from the state, and its added-mass matrix. Models are
+// registered by name (make_hull_model) and chosen in the ship file ("forces"/"hull"/"model").
+// Each model is a plain type with a templated evaluate(), held in a std::variant, so that
+// every model works with every scalar type (double, ceres::Jet) without virtual templates.
+//
+// Contract: evaluate() returns everything the hull contributes except hydrostatics and the
+// rigid-body inertia, including any Coriolis and centripetal terms of its own added mass.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "dissel/core/ship.h"
+#include "dissel/dynamics/state.h"
+#include "dissel/forces/kinematics.h"
+
+namespace dissel {
+
+// What a hull model sees: the ship, the kinematics, and the centre of gravity.
+struct HullContext {
+  const Ship& ship;
+  const Eigen::Vector3d& cog_hull_m;
+};
+
+// No hull force at all: for hydrostatic and free-decay tests.
+struct NoHullModel {
+  static constexpr const char* kName = "none";
+  Matrix6d added_mass() const { return Matrix6d::Zero(); }
+  template <typename T>
+  Wrench<T> evaluate(const HullContext&, const KinematicState<T>&) const {
+    return {};
+  }
+};
+
+// The MMG standard hull model (Yasukawa & Yoshimura 2015), extended to heel by the lever
+// of the side force about the centre of gravity. MMG works in y-starboard, z-down axes at
+// midships; the conversion happens here and nowhere else: v, r, Y and N change sign.
+struct MmgHullModel {
+  static constexpr const char* kName = "mmg";
+  MmgHullCoefficients c;
+  double length_pp_m = 0, density_kg_m3 = 0;
+  double midship_from_cog_m = 0;   // x of midships relative to the centre of gravity
+  double side_force_z_from_cog_m = 0;
+
+  Matrix6d added_mass() const {
+    const double q = 0.5 * density_kg_m3 * length_pp_m * length_pp_m * c.draft_m;
+    Matrix6d a = Matrix6d::Zero();
+    a(0, 0) = c.m_x * q;
+    a(1, 1) = c.m_y * q;
+    a(5, 5) = c.j_z * q * length_pp_m * length_pp_m;
+    return a;
+  }
+
+  template <typename T>
+  Wrench<T> evaluate(const HullContext&, const KinematicState<T>& k) const {
+    const T u = k.velocity.x();
+    const T v_mid = k.velocity.y() + k.angular_velocity.z() * T(midship_from_cog_m);  // dissel axes
+    const T r = k.angular_velocity.z();
+    using std::sqrt;
+    const T speed = sqrt(u * u + v_mid * v_mid + T(1e-12));
+    // MMG axes: v and r change sign.
+    const T vp = -v_mid / speed;
+    const T rp = -r * T(length_pp_m) / speed;
+    const T x_nd = T(-c.r0) + T(c.x_vv) * vp * vp + T(c.x_vr) * vp * rp + T(c.x_rr) * rp * rp +
+                   T(c.x_vvvv) * vp * vp * vp * vp;
+    const T y_nd = T(c.y_v) * vp + T(c.y_r) * rp + T(c.y_vvv) * vp * vp * vp +
+                   T(c.y_vvr) * vp * vp * rp + T(c.y_vrr) * vp * rp * rp + T(c.y_rrr) * rp * rp * rp;
+    const T n_nd = T(c.n_v) * vp + T(c.n_r) * rp + T(c.n_vvv) * vp * vp * vp +
+                   T(c.n_vvr) * vp * vp * rp + T(c.n_vrr) * vp * rp * rp + T(c.n_rrr) * rp * rp * rp;
+    const T q = T(0.5 * density_kg_m3 * length_pp_m * c.draft_m) * speed * speed;
+    Wrench<T> w;
+    const T y_force = -y_nd * q;                               // back to y to port
+    const T n_midship = -n_nd * q * T(length_pp_m);            // back to z up
+    // Added-mass Coriolis terms of the MMG equations of motion, in dissel axes.
+    const Matrix6d a = added_mass();
+    w.force.x() = x_nd * q + T(a(1, 1)) * k.velocity.y() * r;
+    w.force.y() = y_force - T(a(0, 0)) * u * r;
+    // Moment about the centre of gravity: the side force acts at midships and at the side
+    // force height (below the centre of gravity, so it heels the ship outward in a turn).
+    w.moment.x() = -T(side_force_z_from_cog_m) * y_force;
+    w.moment.z() = n_midship + T(midship_from_cog_m) * y_force;
+    return w;
+  }
+};
+
+using HullModel = std::variant<NoHullModel, MmgHullModel>;
+
+// The names of the registered hull models, for messages and docs.
+std::vector<std::string> hull_model_names();
+
+// Builds the model the ship file names; InputError for an unknown name.
+HullModel make_hull_model(const Ship& ship, const Eigen::Vector3d& cog_hull_m);
+
+template <typename T>
+Wrench<T> evaluate_hull(const HullModel& model, const HullContext& context,
+                        const KinematicState<T>& k) {
+  return std::visit([&](const auto& m) { return m.evaluate(context, k); }, model);
+}
+
+inline Matrix6d hull_added_mass(const HullModel& model) {
+  return std::visit([](const auto& m) { return m.added_mass(); }, model);
+}
+
+}  // namespace dissel

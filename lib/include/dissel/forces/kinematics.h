@@ -1,0 +1,46 @@
+// Velocities that several force models need, computed once per evaluation: the ship-frame
+// velocity of any point, the speed, and the drift angle [17].
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "dissel/core/frames.h"
+#include "dissel/dynamics/state.h"
+
+namespace dissel {
+
+template <typename T>
+struct KinematicState {
+  Vector3<T> velocity;          // ship frame, of the centre of gravity
+  Vector3<T> angular_velocity;  // ship frame
+  Matrix3<T> rotation;          // ship to earth
+  T speed;                      // horizontal speed sqrt(u^2 + v^2)
+
+  // Ship-frame velocity of a point at `r` from the centre of gravity (ship frame).
+  Vector3<T> point_velocity(const Vector3<T>& r) const { return velocity + angular_velocity.cross(r); }
+};
+
+template <typename T>
+KinematicState<T> kinematic_state(const StateVector<T>& x) {
+  using std::sqrt;
+  KinematicState<T> k;
+  k.velocity << x(kU), x(kV), x(kW);
+  k.angular_velocity << x(kP), x(kQ), x(kR);
+  k.rotation = rotation_from_euler<T>(x(kRoll), x(kPitch), x(kYaw));
+  k.speed = sqrt(x(kU) * x(kU) + x(kV) * x(kV) + T(1e-12));
+  return k;
+}
+
+// Linear interpolation in a table (x strictly increasing, at least two points), extended
+// linearly beyond its ends (an open-water K_T keeps falling past the last advance ratio).
+template <typename T>
+T interpolate(const std::vector<double>& xs, const std::vector<double>& ys, const T& x) {
+  const double xv = value_of(x);
+  std::size_t i = 1;
+  while (i + 1 < xs.size() && xs[i] < xv) ++i;
+  const T s = (x - T(xs[i - 1])) / T(xs[i] - xs[i - 1]);
+  return T(ys[i - 1]) + s * T(ys[i] - ys[i - 1]);
+}
+
+}  // namespace dissel

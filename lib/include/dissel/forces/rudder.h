@@ -1,0 +1,128 @@
+// Rudder forces (spec section 5). Three models share one inflow: the spec's blocking-theory
+// rudder ([10]-[12], A0' = A0 - A0e with [BK3]-[BK4]), the paper's empirical low-aspect-ratio
+// lift, and the MMG standard rudder. The effective angle of attack includes the drift and
+// yaw (and roll) rate at the rudder: alpha = delta - atan2(v_R, u_R).
+// Positive delta turns the ship to starboard: it pushes the stern to port (+y), as in the
+// captive data (run 1100: delta = +39.7 deg, sway +417.5 kN, yaw -25338 kN m).
+#pragma once
+
+#include <cmath>
+
+#include "dissel/core/ship.h"
+#include "dissel/dynamics/state.h"
+#include "dissel/forces/kinematics.h"
+#include "dissel/forces/propeller.h"
+
+namespace dissel {
+
+// The effect-area width of [BK4]: W = sum_k c_{2k+1} |theta omega|^{2k+1}. The magnitude
+// makes the blocked area the same for either side, as an area must be.
+template <typename T, std::size_t N>
+T blocking_width(const std::array<T, N>& c, int terms, const T& theta, const T& omega) {
+  using std::abs;
+  const T x = abs(theta * omega);
+  const T x2 = x * x;
+  T power = x, w = T(0.0);
+  for (int k = 0; k < terms; ++k) {
+    w += c[k] * power;
+    power *= x2;
+  }
+  return w;
+}
+
+template <typename T>
+struct RudderOutput {
+  Wrench<T> wrench;
+  T effective_area_m2 = T(0.0);   // A0' summed over the rudders
+  T angle_of_attack = T(0.0);     // of the first rudder [rad]
+};
+
+template <typename T>
+RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_m,
+                              const ModelParameters<T>& params, const KinematicState<T>& k,
+                              const T& delta, const PropellerOutput<T>& prop) {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using std::abs;
+  RudderOutput<T> out;
+  const RudderModelSpec& spec = ship.forces.rudder;
+  const double rho = ship.water.density_kg_m3;
+  const double lpp = ship.particulars.length_pp_m;
+  const double midship_from_cog = 0.5 * lpp - cog_hull_m.x();
+  for (std::size_t i = 0; i < ship.rudders.size(); ++i) {
+    const Rudder& rudder = ship.rudders[i];
+    const Vector3<T> r = (rudder.position_m - cog_hull_m).cast<T>();
+    const Vector3<T> v_local = k.point_velocity(r);
+    // The propeller ahead of this rudder: same index if the counts match, else the first.
+    const std::size_t ip = ship.propellers.size() == ship.rudders.size() ? i : 0;
+    const bool has_prop = ip < prop.thrust_loading.size();
+    const T loading = has_prop ? prop.thrust_loading[ip] : T(0.0);
+    Vector3<T> f = Vector3<T>::Zero();
+    if (spec.model == "mmg") {
+      const MmgRudderConstants& c = spec.mmg;
+      const T u = k.velocity.x();
+      const T v_mid = k.velocity.y() + k.angular_velocity.z() * T(midship_from_cog);
+      const T beta = atan2(v_mid, u);  // MMG beta = atan(-v_m / u) with v_m to starboard
+      const T r_nd = -k.angular_velocity.z() * T(lpp) / k.speed;
+      const T beta_r = beta - T(c.l_r_nd) * r_nd;
+      const double gamma = value_of(beta_r) < 0.0 ? c.gamma_r_minus : c.gamma_r_plus;
+      const T eta = T(ship.propellers.empty() ? 0.0 : ship.propellers[ip].diameter_m / rudder.span_m);
+      const T slip = T(1.0) + T(c.kappa) * (sqrt(T(1.0) + loading) - T(1.0));
+      const T u_r = T(c.epsilon) * prop.wake_factor * u * sqrt(eta * slip * slip + (T(1.0) - eta));
+      const T v_r = k.speed * T(gamma) * beta_r;       // MMG axes
+      const T alpha = delta - atan2(v_r, u_r);
+      const T f_n = T(0.5 * rho * rudder.area_m2 * c.f_alpha) * (u_r * u_r + v_r * v_r) * sin(alpha);
+      // MMG: X_R = -(1 - t_R) F_N sin(delta), Y_R = -(1 + a_H) F_N cos(delta) (y starboard),
+      // N_R = -(x_R + a_H x_H) F_N cos(delta) about midships.
+      const T y_force = T(1.0 + c.a_h) * f_n * cos(delta);  // to port
+      const double x_r_mid = rudder.position_m.x() - 0.5 * lpp;
+      const double x_h_mid = c.x_h_nd * lpp;
+      f << -T(1.0 - c.t_r) * f_n * sin(delta), y_force, T(0.0);
+      out.wrench.force += f;
+      out.wrench.moment.x() += -r.z() * y_force;
+      out.wrench.moment.z() += (T(x_r_mid) + T(c.a_h * x_h_mid)) * f_n * cos(delta) +
+                               T(midship_from_cog) * y_force;
+      out.effective_area_m2 += T(rudder.area_m2);
+      if (i == 0) out.angle_of_attack = alpha;
+      continue;
+    }
+    // Inflow: slipstream factor [spec 5] or actuator-disk momentum theory.
+    T u_r;
+    if (spec.inflow == "actuator_disk" && has_prop) {
+      const T ua = prop.advance_speed[ip];
+      u_r = ua * (T(1.0) + T(spec.actuator_disk_kappa) * (sqrt(T(1.0) + loading) - T(1.0)));
+    } else {
+      u_r = params.slipstream_factor * v_local.x();
+    }
+    const T v_r = v_local.y();
+    const T beta_r = atan2(v_r, u_r);
+    const T alpha = delta - beta_r;
+    const T dynamic_pressure = T(0.5 * rho) * (u_r * u_r + v_r * v_r);
+    T area = T(rudder.area_m2);
+    if (spec.model == "low_aspect_lift") {
+      const T lift = dynamic_pressure * area * T(5.7) * alpha;  // c_l = 5.7 alpha_deg pi/180
+      f << -lift * sin(beta_r), lift * cos(beta_r), T(0.0);
+    } else {
+      // [BK3]-[BK4]: A0e = L_object W_block, with L_object the span, theta_m the angle of
+      // attack and omega_turn = |r| (= V/R in a steady turn, spec section 4).
+      const T omega = abs(k.angular_velocity.z());
+      const T width = blocking_width(params.rudder_blocking, params.rudder_blocking_terms, alpha, omega);
+      T blocked = T(rudder.span_m) * width;
+      if (value_of(blocked) < 0.0) blocked = T(0.0);
+      if (value_of(blocked) > rudder.area_m2) blocked = T(rudder.area_m2);
+      area = T(rudder.area_m2) - blocked;
+      // [15], [16]: Fx = -q A0' sin^2(alpha), Fy = q A0' sin(alpha) cos(alpha).
+      f << -dynamic_pressure * area * sin(alpha) * sin(alpha),
+          dynamic_pressure * area * sin(alpha) * cos(alpha), T(0.0);
+    }
+    out.wrench.force += f;
+    out.wrench.moment += r.cross(f);  // [12]: C3 = Fy R3 with R3 = x_r - x_c; roll from the depth
+    out.effective_area_m2 += area;
+    if (i == 0) out.angle_of_attack = alpha;
+  }
+  return out;
+}
+
+}  // namespace dissel

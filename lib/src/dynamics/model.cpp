@@ -1,0 +1,74 @@
+#include "dissel/dynamics/model.h"
+
+#include <Eigen/Dense>
+
+#include "dissel/core/error.h"
+#include "dissel/geometry/hydrostatics.h"
+
+namespace dissel {
+
+SimulationModel build_simulation_model(const Ship& ship) {
+  SimulationModel m;
+  m.ship = ship;
+  m.cog_hull_m = ship.centre_of_gravity_m;
+  m.mass_kg = ship.mass_kg;
+  const Eigen::Vector3d k = ship.radii_of_gyration_m;
+  m.inertia_kg_m2 = ship.mass_kg * k.cwiseProduct(k);
+  m.rigid_body_mass = Matrix6d::Zero();
+  m.rigid_body_mass.diagonal() << m.mass_kg, m.mass_kg, m.mass_kg, m.inertia_kg_m2;
+
+  m.hull_model = make_hull_model(ship, m.cog_hull_m);
+  const AddedMassSpec& a = ship.forces.added_mass;
+  m.added_mass = hull_added_mass(m.hull_model);
+  Eigen::Matrix<double, 6, 1> declared;
+  declared << a.surge_kg, a.sway_kg, a.heave_kg, a.roll_kg_m2, a.pitch_kg_m2, a.yaw_kg_m2;
+  m.added_mass.diagonal() += declared;
+  m.mass_matrix_inverse = (m.rigid_body_mass + m.added_mass).inverse();
+
+  const auto& c = ship.constants;
+  auto copy = [&](const BlockingConstants& from, std::array<double, 4>& to, int& terms, const char* path) {
+    if (from.c.size() > to.size())
+      throw InputError(ship.source_file, path, "at most 4 blocking coefficients",
+                       std::to_string(from.c.size()));
+    terms = int(from.c.size());
+    for (std::size_t i = 0; i < from.c.size(); ++i) to[i] = from.c[i];
+  };
+  copy(c.hull_blocking, m.parameters.hull_blocking, m.parameters.hull_blocking_terms,
+       "/model_constants/hull_blocking/c");
+  copy(c.rudder_blocking, m.parameters.rudder_blocking, m.parameters.rudder_blocking_terms,
+       "/model_constants/rudder_blocking/c");
+  m.parameters.slipstream_factor = c.slipstream_factor;
+
+  const double x_ref = 0.5 * ship.particulars.length_pp_m;
+  if (ship.forces.hydrostatics.model == "linear") {
+    m.rest_cog_z_m = ship.centre_of_gravity_m.z() - ship.particulars.draft_m;
+    m.rest_volume_m3 = ship.mass_kg / ship.water.density_kg_m3;
+  } else {
+    if (ship.hull.triangles.empty())
+      throw InputError(ship.source_file, "/hull", "a hull mesh for body-exact hydrostatics",
+                       "none (use forces.hydrostatics.model = \"linear\" for a ship without one)");
+    const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, ship.mass_kg, m.cog_hull_m, x_ref,
+                                             ship.particulars.length_pp_m, ship.source_file);
+    if (!eq.summary.converged)
+      throw InputError(ship.source_file, "/mass", "a loading that floats", eq.summary.message);
+    const Placement<double> p =
+        placement_at_draft<double>(eq.sinkage_draft_m, eq.heel_rad, eq.trim_rad, x_ref);
+    m.rest_cog_z_m = p.to_earth(m.cog_hull_m).z();
+    m.rest_heel_rad = eq.heel_rad;
+    m.rest_trim_rad = eq.trim_rad;
+    m.rest_volume_m3 = eq.hydrostatics.volume_m3;
+  }
+  return m;
+}
+
+StateVector<double> rest_state(const SimulationModel& model, double speed_m_s, double heading_rad) {
+  StateVector<double> x = StateVector<double>::Zero();
+  x(kZ) = model.rest_cog_z_m;
+  x(kRoll) = model.rest_heel_rad;
+  x(kPitch) = model.rest_trim_rad;
+  x(kYaw) = heading_rad;
+  x(kU) = speed_m_s;
+  return x;
+}
+
+}  // namespace dissel

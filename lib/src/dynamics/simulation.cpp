@@ -1,0 +1,184 @@
+#include "dissel/dynamics/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "dissel/core/error.h"
+#include "dissel/dynamics/integrators.h"
+
+namespace dissel {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string describe_state(double t, const StateVector<double>& x) {
+  std::ostringstream s;
+  s.precision(5);
+  s << "t = " << t << " s: x = " << x(kX) << " m, y = " << x(kY) << " m, z = " << x(kZ)
+    << " m, roll = " << x(kRoll) / kDeg << " deg, pitch = " << x(kPitch) / kDeg
+    << " deg, heading = " << x(kYaw) / kDeg << " deg, u = " << x(kU) << " m/s, v = " << x(kV)
+    << " m/s, w = " << x(kW) << " m/s, p = " << x(kP) / kDeg << " deg/s, q = " << x(kQ) / kDeg
+    << " deg/s, r = " << x(kR) / kDeg << " deg/s, rudder = " << x(kRudder) / kDeg << " deg";
+  return s.str();
+}
+
+// Why a state is not physical any more, or empty if it is.
+std::string divergence_reason(const StateVector<double>& x, double reference_speed) {
+  if (!x.allFinite()) return "a state variable is not finite";
+  if (std::abs(x(kRoll)) > 80 * kDeg) return "the ship capsized (|roll| > 80 deg)";
+  if (std::abs(x(kPitch)) > 45 * kDeg) return "|pitch| > 45 deg";
+  const double speed = std::sqrt(x(kU) * x(kU) + x(kV) * x(kV) + x(kW) * x(kW));
+  if (speed > 10.0 * std::max(reference_speed, 1.0)) return "the speed grew tenfold";
+  return {};
+}
+
+}  // namespace
+
+TabulatedRudder::TabulatedRudder(std::vector<double> time_s, std::vector<double> angle_rad)
+    : t_(std::move(time_s)), a_(std::move(angle_rad)) {}
+
+double TabulatedRudder::order_rad(double t, const StateVector<double>&) const {
+  if (t <= t_.front()) return a_.front();
+  if (t >= t_.back()) return a_.back();
+  const auto it = std::upper_bound(t_.begin(), t_.end(), t);
+  const std::size_t i = std::size_t(it - t_.begin());
+  const double s = (t - t_[i - 1]) / (t_[i] - t_[i - 1]);
+  return a_[i - 1] + s * (a_[i] - a_[i - 1]);
+}
+
+ZigzagRudder::ZigzagRudder(double execute_time_s, double rudder_rad, double check_rad,
+                           double initial_heading_rad)
+    : t0_(execute_time_s), rudder_(std::abs(rudder_rad)), check_(std::abs(check_rad)),
+      psi0_(initial_heading_rad), sign_(rudder_rad >= 0 ? 1.0 : -1.0) {}
+
+double ZigzagRudder::order_rad(double t, const StateVector<double>&) const {
+  return t >= t0_ ? sign_ * rudder_ : 0.0;
+}
+
+void ZigzagRudder::after_step(double t, const StateVector<double>& x) {
+  if (t < t0_) return;
+  // Positive rudder turns to starboard: the heading change goes negative.
+  const double change = x(kYaw) - psi0_;
+  if (sign_ > 0 && change <= -check_) {
+    sign_ = -1.0;
+    executes_.push_back(t);
+  } else if (sign_ < 0 && change >= check_) {
+    sign_ = 1.0;
+    executes_.push_back(t);
+  }
+}
+
+SimulationResult simulate(const SimulationModel& model, const ModelParameters<double>& params,
+                          const SimulationSetup& setup, RudderProgram& rudder) {
+  SimulationResult result;
+  RhsWorkspace<double> ws;
+  StateVector<double> x = setup.initial_state;
+  const double reference_speed = std::abs(x(kU));
+  double order = 0.0;
+  auto f = [&](double, const StateVector<double>& state) {
+    ++result.rhs_evaluations;
+    Commands<double> c;
+    c.rudder_order_rad = order;
+    c.propeller_rps = setup.propeller_rps;
+    return state_derivative(model, params, state, c, ws);
+  };
+  auto record = [&](double t) {
+    SimulationRecord r;
+    r.time_s = t;
+    r.state = x;
+    r.rudder_order_rad = rudder.order_rad(t, x);
+    Commands<double> c;
+    c.rudder_order_rad = r.rudder_order_rad;
+    c.propeller_rps = setup.propeller_rps;
+    state_derivative(model, params, x, c, ws, &r.forces);
+    result.records.push_back(r);
+  };
+  const double out_dt = setup.output_interval_s;
+  const IntegratorOptions& opt = setup.integrator;
+  double t = 0.0, h = opt.time_step_s, next_output = 0.0;
+  record(t);
+  next_output += out_dt;
+  const double t_end = setup.duration_s;
+  while (t < t_end - 1e-9) {
+    order = rudder.order_rad(t, x);
+    // Land exactly on output times; a step never straddles one.
+    const double target = std::min(next_output, t_end);
+    if (opt.method == "rk4") {
+      const double step = std::min(opt.time_step_s, target - t);
+      x = rk4_step(f, t, x, step);
+      t = (target - (t + step) < 1e-9) ? target : t + step;
+    } else {
+      const double step = std::min({h, opt.max_step_s, target - t});
+      StateVector<double> x_new;
+      const AdaptiveStepResult s = dopri5_step(f, t, x, step, opt.relative_tolerance,
+                                               opt.absolute_tolerance, x_new);
+      h = s.next_step;
+      if (!s.accepted || !x_new.allFinite()) {
+        ++result.rejected_steps;
+        if (!x_new.allFinite()) h = 0.25 * step;
+        if (h < 1e-8) {
+          result.message = "the adaptive step fell below 1e-8 s at " + describe_state(t, x);
+          return result;
+        }
+        continue;
+      }
+      x = x_new;
+      t = (target - (t + step) < 1e-9) ? target : t + step;
+    }
+    ++result.steps;
+    if (const std::string why = divergence_reason(x, reference_speed); !why.empty()) {
+      result.message = "the simulation diverged (" + why + ") at " + describe_state(t, x) +
+                       ". Try a smaller time step, or check the ship's mass, inertia and force constants.";
+      return result;
+    }
+    rudder.after_step(t, x);
+    if (std::abs(t - next_output) < 1e-9 || t >= t_end - 1e-9) {
+      record(t);
+      next_output += out_dt;
+    }
+  }
+  result.completed = true;
+  result.message = "completed";
+  return result;
+}
+
+double self_propulsion_rps(const SimulationModel& model, const ModelParameters<double>& params,
+                           double speed_m_s) {
+  const StateVector<double> x = rest_state(model, speed_m_s, 0.0);
+  RhsWorkspace<double> ws;
+  auto surge_force = [&](double n) {
+    Commands<double> c;
+    c.propeller_rps = n;
+    c.rudder_angle_prescribed = true;
+    ForceBreakdown<double> b;
+    state_derivative(model, params, x, c, ws, &b);
+    return b.hydrostatic.force.x() + b.hull.force.x() + b.rudder.force.x() + b.propeller.force.x();
+  };
+  double lo = 0.01, hi = 100.0;
+  double f_lo = surge_force(lo), f_hi = surge_force(hi);
+  if (model.ship.propellers.empty() || !(f_lo < 0.0 && f_hi > 0.0)) {
+    throw InputError(model.ship.source_file, "/propellers",
+                     "propellers that can balance the resistance at " + std::to_string(speed_m_s) +
+                         " m/s between 0.01 and 100 rps",
+                     "a surge force of " + std::to_string(f_lo) + " N at 0.01 rps and " +
+                         std::to_string(f_hi) + " N at 100 rps");
+  }
+  // Bisection refined by the secant (Illinois); the surge force grows with n.
+  for (int i = 0; i < 200 && hi - lo > 1e-10 * hi; ++i) {
+    double n = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if (!(n > lo && n < hi)) n = 0.5 * (lo + hi);
+    const double fn = surge_force(n);
+    if (fn == 0.0) return n;
+    if (fn < 0.0) {
+      lo = n, f_lo = fn;
+      f_hi *= 0.5;
+    } else {
+      hi = n, f_hi = fn;
+      f_lo *= 0.5;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace dissel
