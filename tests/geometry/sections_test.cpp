@@ -1,0 +1,256 @@
+#include "dissel/geometry/sections.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "dissel/core/error.h"
+#include "dissel/geometry/mesh.h"
+
+namespace dissel {
+namespace {
+
+using Points = std::vector<Eigen::Vector2d>;
+
+// A rectangle of half-breadth b and depth d: keel, bilge corner, deck edge.
+Points box_section(double b, double d) { return {{0.0, 0.0}, {b, 0.0}, {b, d}}; }
+
+std::vector<Section> prism(const Points& section, std::vector<double> xs) {
+  std::vector<Section> out;
+  for (double x : xs) out.push_back({x, section, ""});
+  return out;
+}
+
+// Every edge of a closed, consistently oriented mesh is traversed once in each direction.
+void expect_closed_and_oriented(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  }
+  for (const auto& [edge, count] : directed) {
+    EXPECT_EQ(count, 1);
+    const auto reverse = directed.find({edge.second, edge.first});
+    ASSERT_NE(reverse, directed.end());
+    EXPECT_EQ(reverse->second, 1);
+  }
+  EXPECT_GT(signed_volume(mesh), 0.0);
+}
+
+// For a convex body every facet normal points away from an interior point.
+void expect_outward_about(const TriangleMesh& mesh, const Eigen::Vector3d& inside) {
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d& b = mesh.vertices[t[1]];
+    const Eigen::Vector3d& c = mesh.vertices[t[2]];
+    const Eigen::Vector3d normal = (b - a).cross(c - a);
+    EXPECT_GT(normal.dot((a + b + c) / 3.0 - inside), 0.0);
+  }
+}
+
+InputError loft_error(const std::vector<Section>& sections, int girth_points) {
+  try {
+    loft_sections(sections, girth_points, "test sections");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError";
+  return InputError("", "", "", "");
+}
+
+TEST(LoftSections, BoxHasExactVolumeWhenTheBilgeCornerIsAGirthPoint) {
+  // Half-breadth 2, depth 6: girth 8, the corner at a quarter of it, so 5 and 9 girth
+  // points land on it and the loft is the box itself.
+  const double L = 30.0, B = 4.0, D = 6.0;
+  for (int girth : {5, 9, 17}) {
+    const TriangleMesh mesh =
+        loft_sections(prism(box_section(B / 2, D), {0.0, 10.0, 30.0}), girth, "box");
+    expect_closed_and_oriented(mesh);
+    expect_outward_about(mesh, {L / 2, 0.0, D / 2});
+    EXPECT_NEAR(signed_volume(mesh), L * B * D, 1e-10 * L * B * D) << girth;
+    const BoundingBox box = bounding_box(mesh);
+    EXPECT_EQ(box.min, Eigen::Vector3d(0.0, -B / 2, 0.0));
+    EXPECT_EQ(box.max, Eigen::Vector3d(L, B / 2, D));
+  }
+}
+
+TEST(LoftSections, ResamplingCutsAMissedCornerByTheExpectedArea) {
+  // With 4 girth points on that box the samples are at girth 0, 8/3, 16/3, 8: the keel,
+  // (2, 2/3), (2, 10/3), (2, 6). The half-section loses the triangle (0,0), (2,0), (2,2/3).
+  const Points resampled = resample_by_girth(box_section(2.0, 6.0), 4);
+  ASSERT_EQ(resampled.size(), 4u);
+  EXPECT_EQ(resampled[0], Eigen::Vector2d(0.0, 0.0));
+  EXPECT_NEAR(resampled[1].x(), 2.0, 1e-15);
+  EXPECT_NEAR(resampled[1].y(), 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(resampled[2].y(), 10.0 / 3.0, 1e-14);
+  EXPECT_EQ(resampled[3], Eigen::Vector2d(2.0, 6.0));
+
+  EXPECT_THROW(resample_by_girth(box_section(2.0, 6.0), 1), std::invalid_argument);
+  EXPECT_THROW(resample_by_girth({{0.0, 0.0}}, 3), std::invalid_argument);
+
+  const double L = 7.0;
+  const TriangleMesh mesh = loft_sections(prism(box_section(2.0, 6.0), {0.0, L}), 4, "box");
+  const double area = 2.0 * (2.0 * 6.0 - 0.5 * 2.0 * (2.0 / 3.0));
+  EXPECT_NEAR(signed_volume(mesh), area * L, 1e-12 * area * L);
+}
+
+TEST(LoftSections, FlatBottomRunsAreFannedIntoTheEndCaps) {
+  // Half-breadth 4, depth 2, 7 girth points: five of them on the flat bottom.
+  const TriangleMesh mesh = loft_sections(prism(box_section(4.0, 2.0), {1.0, 6.0}), 7, "flat");
+  expect_closed_and_oriented(mesh);
+  expect_outward_about(mesh, {3.5, 0.0, 1.0});
+  EXPECT_NEAR(signed_volume(mesh), 5.0 * 8.0 * 2.0, 1e-12);
+  // 2 stations x (keel + 2 x 6 side points) vertices.
+  EXPECT_EQ(mesh.vertices.size(), 2u * 13u);
+}
+
+TEST(LoftSections, AStepOutwardHalfwayUpIsCappedExactly) {
+  // A section with a shelf: width 2 below z = 1, width 4 above, up to z = 2. Girth 4.
+  const Points stepped = {{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}};
+  for (int girth : {5, 9, kKeepSectionPoints}) {
+    const TriangleMesh mesh = loft_sections(prism(stepped, {0.0, 3.0}), girth, "stepped");
+    expect_closed_and_oriented(mesh);
+    EXPECT_NEAR(signed_volume(mesh), 3.0 * 2.0 * (1.0 * 1.0 + 2.0 * 1.0), 1e-12) << girth;
+  }
+}
+
+TEST(LoftSections, KeptPointsLoftATaperedBoxExactly) {
+  // Corresponding points keep their z, so every side, bottom and deck facet is planar and
+  // the volume is the integral of the section area 2 b(x) D over x.
+  std::vector<Section> s = {{0.0, box_section(1.0, 3.0), ""}, {4.0, box_section(2.5, 3.0), ""}};
+  const TriangleMesh mesh = loft_sections(s, kKeepSectionPoints, "taper");
+  expect_closed_and_oriented(mesh);
+  EXPECT_NEAR(signed_volume(mesh), 3.0 * 4.0 * (1.0 + 2.5), 1e-12);
+}
+
+TEST(LoftSections, KnifeEdgeEndIsWeldedAndClosesExactly) {
+  // A knife edge at x = 0 (the line y = 0, 0 <= z <= D) and a V section at x = L: with two
+  // girth points this is the solid of the five points O, E, P, S, K, which the plane
+  // through O, P, S splits into two tetrahedra of volume b L D / 3 each.
+  const double L = 5.0, b = 1.5, D = 2.0;
+  std::vector<Section> s = {{0.0, {{0.0, 0.0}, {0.0, D}}, ""}, {L, {{0.0, 0.0}, {b, D}}, ""}};
+  const TriangleMesh mesh = loft_sections(s, 2, "wedge");
+  expect_closed_and_oriented(mesh);
+  EXPECT_EQ(mesh.vertices.size(), 5u);   // O, E shared by both sides; K, P, S
+  EXPECT_EQ(mesh.triangles.size(), 6u);  // two per side, the deck, the cap
+  EXPECT_NEAR(signed_volume(mesh), 2.0 * b * L * D / 3.0, 1e-12);
+  expect_outward_about(mesh, {0.75 * L, 0.0, 0.6 * D});
+}
+
+TEST(LoftSections, KnifeEdgesAtBothEndsGiveAClosedManifold) {
+  const Points knife = {{0.0, 0.0}, {0.0, 1.0}, {0.0, 3.0}};
+  const Points round = {{0.0, 0.0}, {1.0, 0.5}, {1.5, 3.0}};
+  std::vector<Section> s = {{0.0, knife, ""}, {2.0, round, ""}, {4.0, round, ""}, {6.0, knife, ""}};
+  for (int girth : {2, 3, 11, kKeepSectionPoints}) {
+    const TriangleMesh mesh = loft_sections(s, girth, "double knife");
+    expect_closed_and_oriented(mesh);
+    // A closed surface of genus 0: V - E + F = 2, with E = 3F/2.
+    const long v = static_cast<long>(mesh.vertices.size());
+    const long f = static_cast<long>(mesh.triangles.size());
+    EXPECT_EQ(v - 3 * f / 2 + f, 2) << girth;
+    for (const auto& p : mesh.vertices) {
+      if (p.x() == 0.0 || p.x() == 6.0) {
+        EXPECT_EQ(p.y(), 0.0);
+      }
+    }
+  }
+}
+
+TEST(LoftSections, StarboardIsTheMirrorOfPort) {
+  const Points section = {{0.0, -1.0}, {0.7, 0.0}, {1.2, 2.0}, {1.3, 4.0}};
+  const TriangleMesh mesh = loft_sections(prism(section, {0.0, 1.0, 2.5}), 8, "mirror");
+  std::map<std::tuple<double, double, double>, int> points;
+  for (const auto& p : mesh.vertices) ++points[{p.x(), p.y(), p.z()}];
+  for (const auto& p : mesh.vertices) {
+    EXPECT_EQ(points.count({p.x(), p.y() == 0.0 ? 0.0 : -p.y(), p.z()}), 1u);
+  }
+}
+
+TEST(LoftSections, RejectsFewerThanTwoStations) {
+  const InputError e = loft_error(prism(box_section(1, 1), {0.0}), 5);
+  EXPECT_EQ(e.source(), "test sections");
+  EXPECT_EQ(e.found(), "1 station(s)");
+}
+
+TEST(LoftSections, RejectsNonIncreasingXNamingTheStation) {
+  const InputError e = loft_error(prism(box_section(1, 1), {0.0, 2.0, 2.0}), 5);
+  EXPECT_EQ(e.location(), "station 2 (x = 2 m)");
+  EXPECT_NE(std::string(e.what()).find("previous station"), std::string::npos);
+}
+
+TEST(LoftSections, UsesTheSectionNameWhenGiven) {
+  auto s = prism(box_section(1, 1), {0.0, 2.0});
+  s[1].half_breadth_yz = {{0.0, 0.0}, {1.0, 1.0}, {1.0, 0.5}};
+  s[1].name = "line 14 (x = 2 m)";
+  const InputError e = loft_error(s, 5);
+  EXPECT_EQ(e.location(), "line 14 (x = 2 m)");
+  EXPECT_NE(e.expected().find("z increasing"), std::string::npos);
+}
+
+TEST(LoftSections, RejectsBadHalfSections) {
+  struct Case {
+    Points section;
+    std::string expected_fragment;
+  };
+  const std::vector<Case> cases = {
+      {{{0.0, 0.0}}, "at least two"},
+      {{{0.5, 0.0}, {1.0, 1.0}}, "keel"},
+      {{{0.0, 0.0}, {-1.0, 1.0}}, "y >= 0"},
+      {{{0.0, 0.0}, {1.0, 2.0}, {1.0, 1.0}}, "z increasing"},
+      {{{0.0, 0.0}, {1.0, 1.0}, {2.0, 1.0}}, "deck edge"},
+      {{{0.0, 0.0}, {2.0, 1.0}, {1.0, 1.0}, {1.0, 2.0}}, "steps outward"},
+      {{{0.0, 0.0}, {1.0, std::nan("")}}, "finite"},
+  };
+  for (const Case& c : cases) {
+    auto s = prism(box_section(1, 1), {0.0, 1.0, 2.0});
+    s[1].half_breadth_yz = c.section;
+    const InputError e = loft_error(s, 5);
+    EXPECT_EQ(e.location(), "station 1 (x = 1 m)");
+    EXPECT_NE(e.expected().find(c.expected_fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoftSections, RejectsAZeroWidthStationInsideTheHull) {
+  auto s = prism(box_section(1, 1), {0.0, 1.0, 2.0});
+  s[1].half_breadth_yz = {{0.0, 0.0}, {0.0, 1.0}};
+  const InputError e = loft_error(s, 5);
+  EXPECT_EQ(e.location(), "station 1 (x = 1 m)");
+  EXPECT_NE(e.expected().find("knife edge"), std::string::npos);
+}
+
+TEST(LoftSections, RejectsTwoKnifeEdgesWithNothingBetween) {
+  const InputError e = loft_error(prism({{0.0, 0.0}, {0.0, 1.0}}, {0.0, 1.0}), 3);
+  EXPECT_NE(e.expected().find("some width"), std::string::npos);
+}
+
+TEST(LoftSections, RejectsSidesTouchingTheCentrePlaneAboveTheKeel) {
+  // A zero-thickness fin under the hull: the resampled points on it have y = 0.
+  auto s = prism({{0.0, 0.0}, {0.0, 1.0}, {1.0, 2.0}}, {0.0, 1.0});
+  const InputError e = loft_error(s, 5);
+  EXPECT_EQ(e.location(), "station 0 (x = 0 m)");
+  EXPECT_EQ(e.found(), "y = 0 at girth point 1 (z = 0.603553391)");
+}
+
+TEST(LoftSections, RejectsBadGirthCounts) {
+  const auto s = prism(box_section(1, 1), {0.0, 1.0});
+  EXPECT_EQ(loft_error(s, 1).location(), "girth_points");
+  EXPECT_EQ(loft_error(s, -3).location(), "girth_points");
+  EXPECT_EQ(loft_error(s, 1'000'000).location(), "girth_points");
+  // Kept points need equal counts.
+  auto uneven = s;
+  uneven[1].half_breadth_yz = {{0.0, 0.0}, {1.0, 1.0}};
+  EXPECT_EQ(loft_error(uneven, kKeepSectionPoints).location(), "station 1 (x = 1 m)");
+  // Too large a grid is refused before any memory is taken.
+  EXPECT_NE(
+      loft_error(prism(box_section(1, 1), {0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0}),
+                 99'999)
+          .expected()
+          .find("grid points"),
+      std::string::npos);
+}
+
+}  // namespace
+}  // namespace dissel
