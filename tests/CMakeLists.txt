@@ -12,7 +12,7 @@ foreach(src ${DISSEL_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dissel::dissel dissel_test_support dissel_warnings
                         GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
 # The fuzz regression test replays the corpus through the fuzzers' own entry points.
