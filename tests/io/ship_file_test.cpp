@@ -53,9 +53,41 @@ Json full_ship() {
   })");
 }
 
+// A "forces" section with every key: MMG hull and rudder (the KVLCC2 values of Yasukawa &
+// Yoshimura 2015, some changed so that no two are equal), linear hydrostatics.
+Json full_forces() {
+  return Json::parse(R"({
+    "hull": {"model": "mmg", "mmg": {
+      "r0": 0.022, "x_vv": -0.04, "x_vr": 0.002, "x_rr": 0.011, "x_vvvv": 0.771,
+      "y_v": -0.315, "y_r": 0.083, "y_vvv": -1.607, "y_vvr": 0.379, "y_vrr": -0.391, "y_rrr": 0.008,
+      "n_v": -0.137, "n_r": -0.049, "n_vvv": -0.03, "n_vvr": -0.294, "n_vrr": 0.055, "n_rrr": -0.013,
+      "m_x": 0.0221, "m_y": 0.223, "j_z": 0.011, "draft_m": 0.46, "side_force_height_m": 0.23}},
+    "rudder": {"model": "mmg", "mmg": {
+      "t_r": 0.387, "a_h": 0.312, "x_h_nd": -0.464, "f_alpha": 2.747, "epsilon": 1.09,
+      "kappa": 0.5, "l_r_nd": -0.71, "gamma_r_minus": 0.395, "gamma_r_plus": 0.64}},
+    "propulsion": {"wake_fraction": 0.4, "thrust_deduction": 0.22, "wake_c1": 2.0,
+                   "wake_c2_plus": 1.6, "wake_c2_minus": 1.1, "propeller_x_nd": -0.48},
+    "roll_damping": {"linear_n_m_s": 368.0, "quadratic_n_m_s2": 12.5,
+                     "turning_roll_moment": true, "turning_roll_lever_m": -0.05},
+    "hydrostatics": {"model": "linear", "gm_transverse_m": 0.125, "gm_longitudinal_m": 10.0,
+                     "waterplane_area_m2": 8.0},
+    "added_mass": {"surge_kg": 1.5, "sway_kg": 2.5, "heave_kg": 3.5, "roll_kg_m2": 4.5,
+                   "pitch_kg_m2": 5.5, "yaw_kg_m2": 6.5}
+  })");
+}
+
+Json full_ship_with_forces() {
+  Json j = full_ship();
+  j["forces"] = full_forces();
+  return j;
+}
+
 Ship parse(const Json& j, bool build_hull = false) {
   return parse_ship_text(j.dump(2), "ship.json", kShips, {build_hull});
 }
+
+// Field by field, defined with the writing tests below.
+void expect_same_ship(const Ship& a, const Ship& b);
 
 InputError error_of(const std::string& text) {
   try {
@@ -118,6 +150,188 @@ TEST(ShipFile, OptionalSectionsTakeTheirDefaults) {
   EXPECT_TRUE(s.propellers.empty());
   EXPECT_EQ(s.constants.slipstream_factor, ModelConstants{}.slipstream_factor);
   EXPECT_EQ(s.hull_source.girth_points, HullSource{}.girth_points);
+  EXPECT_TRUE(s.notes.empty());
+  // No "forces": the struct defaults, a ship with a hull mesh.
+  const ForcesSpec none;
+  EXPECT_EQ(s.forces.hull.model, "none");
+  EXPECT_EQ(s.forces.rudder.model, none.rudder.model);
+  EXPECT_EQ(s.forces.rudder.inflow, none.rudder.inflow);
+  EXPECT_EQ(s.forces.rudder.actuator_disk_kappa, none.rudder.actuator_disk_kappa);
+  EXPECT_EQ(s.forces.propulsion.wake_c2_plus, none.propulsion.wake_c2_plus);
+  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_FALSE(s.forces.roll_damping.turning_roll_moment);
+}
+
+TEST(ShipFile, ForcesSubObjectsAndKeysAreOptional) {
+  Json j = full_ship();
+  j["forces"] = Json::object();
+  EXPECT_EQ(parse(j).forces.rudder.model, "blocking");
+  j["forces"] = {{"rudder", {{"inflow", "actuator_disk"}}},
+                 {"propulsion", {{"wake_fraction", 0.25}}},
+                 {"roll_damping", Json::object()},
+                 {"hydrostatics", {{"model", "mesh"}}},
+                 {"added_mass", {{"yaw_kg_m2", 7.0}}}};
+  const Ship s = parse(j);
+  EXPECT_EQ(s.forces.rudder.model, "blocking");
+  EXPECT_EQ(s.forces.rudder.inflow, "actuator_disk");
+  EXPECT_EQ(s.forces.rudder.actuator_disk_kappa, RudderModelSpec{}.actuator_disk_kappa);
+  EXPECT_EQ(s.forces.propulsion.wake_fraction, 0.25);
+  EXPECT_EQ(s.forces.propulsion.thrust_deduction, 0.0);
+  EXPECT_EQ(s.forces.propulsion.wake_c2_minus, 1.0);
+  EXPECT_EQ(s.forces.added_mass.yaw_kg_m2, 7.0);
+  EXPECT_EQ(s.forces.added_mass.surge_kg, 0.0);
+  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kOffsets);
+
+  j["forces"] = {
+      {"rudder",
+       {{"model", "low_aspect_lift"}, {"inflow", "actuator_disk"}, {"actuator_disk_kappa", 1.0}}}};
+  const Ship lift = parse(j);
+  EXPECT_EQ(lift.forces.rudder.model, "low_aspect_lift");
+  EXPECT_EQ(lift.forces.rudder.actuator_disk_kappa, 1.0);
+}
+
+TEST(ShipFile, ReadsAFullForcesSection) {
+  const Ship s = parse(full_ship_with_forces());
+  const ForcesSpec& f = s.forces;
+  EXPECT_EQ(f.hull.model, "mmg");
+  EXPECT_EQ(f.hull.mmg.r0, 0.022);
+  EXPECT_EQ(f.hull.mmg.x_vvvv, 0.771);
+  EXPECT_EQ(f.hull.mmg.y_vvv, -1.607);
+  EXPECT_EQ(f.hull.mmg.y_rrr, 0.008);
+  EXPECT_EQ(f.hull.mmg.n_vvr, -0.294);
+  EXPECT_EQ(f.hull.mmg.n_rrr, -0.013);
+  EXPECT_EQ(f.hull.mmg.m_x, 0.0221);
+  EXPECT_EQ(f.hull.mmg.m_y, 0.223);
+  EXPECT_EQ(f.hull.mmg.j_z, 0.011);
+  EXPECT_EQ(f.hull.mmg.draft_m, 0.46);
+  EXPECT_EQ(f.hull.mmg.side_force_height_m, 0.23);
+  EXPECT_EQ(f.rudder.model, "mmg");
+  EXPECT_EQ(f.rudder.mmg.t_r, 0.387);
+  EXPECT_EQ(f.rudder.mmg.a_h, 0.312);
+  EXPECT_EQ(f.rudder.mmg.x_h_nd, -0.464);
+  EXPECT_EQ(f.rudder.mmg.f_alpha, 2.747);
+  EXPECT_EQ(f.rudder.mmg.epsilon, 1.09);
+  EXPECT_EQ(f.rudder.mmg.kappa, 0.5);
+  EXPECT_EQ(f.rudder.mmg.l_r_nd, -0.71);
+  EXPECT_EQ(f.rudder.mmg.gamma_r_minus, 0.395);
+  EXPECT_EQ(f.rudder.mmg.gamma_r_plus, 0.64);
+  EXPECT_EQ(f.propulsion.wake_fraction, 0.4);
+  EXPECT_EQ(f.propulsion.thrust_deduction, 0.22);
+  EXPECT_EQ(f.propulsion.wake_c1, 2.0);
+  EXPECT_EQ(f.propulsion.wake_c2_plus, 1.6);
+  EXPECT_EQ(f.propulsion.wake_c2_minus, 1.1);
+  EXPECT_EQ(f.propulsion.propeller_x_nd, -0.48);
+  EXPECT_EQ(f.roll_damping.linear_n_m_s, 368.0);
+  EXPECT_EQ(f.roll_damping.quadratic_n_m_s2, 12.5);
+  EXPECT_TRUE(f.roll_damping.turning_roll_moment);
+  EXPECT_EQ(f.roll_damping.turning_roll_lever_m, -0.05);
+  EXPECT_EQ(f.hydrostatics.model, "linear");
+  EXPECT_EQ(f.hydrostatics.gm_transverse_m, 0.125);
+  EXPECT_EQ(f.hydrostatics.gm_longitudinal_m, 10.0);
+  EXPECT_EQ(f.hydrostatics.waterplane_area_m2, 8.0);
+  EXPECT_EQ(f.added_mass.surge_kg, 1.5);
+  EXPECT_EQ(f.added_mass.sway_kg, 2.5);
+  EXPECT_EQ(f.added_mass.heave_kg, 3.5);
+  EXPECT_EQ(f.added_mass.roll_kg_m2, 4.5);
+  EXPECT_EQ(f.added_mass.pitch_kg_m2, 5.5);
+  EXPECT_EQ(f.added_mass.yaw_kg_m2, 6.5);
+  // A hull may still be given with linear hydrostatics.
+  EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kOffsets);
+}
+
+TEST(ShipFile, HullMayBeAbsentOnlyWithLinearHydrostatics) {
+  Json j = full_ship_with_forces();
+  j.erase("hull");
+  const Ship s = parse(j, true);
+  EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kNone);
+  EXPECT_TRUE(s.hull_source.path.empty());
+  EXPECT_TRUE(s.hull.triangles.empty());
+  EXPECT_TRUE(s.hull.vertices.empty());
+
+  j["forces"]["hydrostatics"] = {{"model", "mesh"}};
+  const InputError e = error_of(j.dump());
+  EXPECT_STREQ(e.what(),
+               "ship.json: /hull: expected a hull (stl, offsets or wigley), which body-exact "
+               "hydrostatics needs, found none (set forces.hydrostatics.model to \"linear\" for "
+               "a ship without a hull mesh)");
+  j["forces"].erase("hydrostatics");
+  EXPECT_EQ(error_of(j.dump()).location(), "/hull");
+  j.erase("forces");
+  EXPECT_EQ(error_of(j.dump()).location(), "/hull");
+}
+
+TEST(ShipFile, KeepsTheNotes) {
+  Json j = full_ship();
+  j["notes"] = "one line";
+  EXPECT_EQ(parse(j).notes, (std::vector<std::string>{"one line"}));
+  j["notes"] = {"first", "", "third"};
+  EXPECT_EQ(parse(j).notes, (std::vector<std::string>{"first", "", "third"}));
+}
+
+TEST(ShipFile, LoadsTheKvlcc2ShipFileWithoutAHull) {
+  const std::string path = (kShips / "kvlcc2-l7.json").string();
+  const Ship s = load_ship(path);
+  EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kNone);
+  EXPECT_TRUE(s.hull.triangles.empty());
+  EXPECT_EQ(s.water.density_kg_m3, 999.1);
+  EXPECT_EQ(s.particulars.length_pp_m, 7.0);
+  EXPECT_EQ(s.particulars.draft_m, 0.46);
+  EXPECT_EQ(s.mass_kg, 3267.06);
+  EXPECT_DOUBLE_EQ(s.radii_of_gyration_m.x(), 0.4 * 1.27);
+  EXPECT_DOUBLE_EQ(s.radii_of_gyration_m.z(), 0.25 * 7.0);
+  EXPECT_EQ(s.notes.size(), 8u);
+  ASSERT_EQ(s.rudders.size(), 1u);
+  ASSERT_EQ(s.propellers.size(), 1u);
+  ASSERT_TRUE(s.propellers[0].open_water);
+  EXPECT_EQ(s.propellers[0].open_water->advance_ratio.size(), 25u);
+  const ForcesSpec& f = s.forces;
+  EXPECT_EQ(f.hull.model, "mmg");
+  EXPECT_EQ(f.hull.mmg.r0, 0.022);
+  EXPECT_EQ(f.hull.mmg.x_vvvv, 0.771);
+  EXPECT_EQ(f.hull.mmg.y_v, -0.315);
+  EXPECT_EQ(f.hull.mmg.y_vvv, -1.607);
+  EXPECT_EQ(f.hull.mmg.n_r, -0.049);
+  EXPECT_EQ(f.hull.mmg.n_vvr, -0.294);
+  EXPECT_EQ(f.hull.mmg.m_y, 0.223);
+  EXPECT_EQ(f.hull.mmg.j_z, 0.011);
+  EXPECT_EQ(f.hull.mmg.draft_m, 0.46);
+  EXPECT_EQ(f.hull.mmg.side_force_height_m, 0.23);
+  EXPECT_EQ(f.rudder.model, "mmg");
+  EXPECT_EQ(f.rudder.mmg.t_r, 0.387);
+  EXPECT_EQ(f.rudder.mmg.f_alpha, 2.747);
+  EXPECT_EQ(f.rudder.mmg.epsilon, 1.09);
+  EXPECT_EQ(f.rudder.mmg.l_r_nd, -0.71);
+  EXPECT_EQ(f.rudder.mmg.gamma_r_minus, 0.395);
+  EXPECT_EQ(f.rudder.mmg.gamma_r_plus, 0.64);
+  EXPECT_EQ(f.propulsion.wake_fraction, 0.4);
+  EXPECT_EQ(f.propulsion.thrust_deduction, 0.22);
+  EXPECT_EQ(f.propulsion.wake_c1, 2.0);
+  EXPECT_EQ(f.propulsion.wake_c2_plus, 1.6);
+  EXPECT_EQ(f.propulsion.wake_c2_minus, 1.1);
+  EXPECT_EQ(f.propulsion.propeller_x_nd, -0.48);
+  EXPECT_EQ(f.roll_damping.linear_n_m_s, 368.0);
+  EXPECT_EQ(f.roll_damping.quadratic_n_m_s2, 0.0);
+  EXPECT_FALSE(f.roll_damping.turning_roll_moment);
+  EXPECT_EQ(f.hydrostatics.model, "linear");
+  EXPECT_EQ(f.hydrostatics.gm_transverse_m, 0.125);
+  EXPECT_EQ(f.hydrostatics.gm_longitudinal_m, 10.0);
+  EXPECT_EQ(f.hydrostatics.waterplane_area_m2, 8.0);
+  EXPECT_EQ(f.added_mass.sway_kg, 0.0);
+
+  // Written without a "hull" and read back the same.
+  const std::string written = ship_to_json(s, kShips);
+  EXPECT_FALSE(Json::parse(written).contains("hull"));
+  expect_same_ship(s, parse_ship_text(written, "k.json", kShips, {false}));
+}
+
+TEST(ShipFile, LoadsThe5514ShipFileWithDefaultForces) {
+  const Ship s = load_ship((kShips / "5514.json").string());
+  EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kOffsets);
+  EXPECT_GT(s.hull.triangles.size(), 1000u);
+  EXPECT_EQ(s.forces.hull.model, "none");
+  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_EQ(s.notes.size(), 12u);
 }
 
 TEST(ShipFile, BuildsTheOffsetsHull) {
@@ -328,6 +542,178 @@ INSTANTIATE_TEST_SUITE_P(
         Fault{"KeyWithSlash", [](Json& j) { at(j, "/water")["a/b~c"] = 1; }, "/water/a~1b~0c", ""}),
     [](const testing::TestParamInfo<Fault>& info) { return info.param.name; });
 
+// The same for faults in "forces", starting from the ship with a full forces section.
+class ForcesFault : public testing::TestWithParam<Fault> {};
+
+TEST_P(ForcesFault, NamesTheJsonPointer) {
+  Json j = full_ship_with_forces();
+  GetParam().edit(j);
+  const InputError e = error_of(j.dump(2));
+  EXPECT_EQ(e.source(), "ship.json");
+  EXPECT_EQ(e.location(), GetParam().location) << e.what();
+  if (!GetParam().found.empty()) {
+    EXPECT_EQ(e.found(), GetParam().found) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ShipFile, ForcesFault,
+    testing::Values(
+        Fault{"ForcesNotAnObject", [](Json& j) { j["forces"] = 1; }, "/forces", "1"},
+        Fault{"UnknownForcesKey", [](Json& j) { at(j, "/forces/wind") = 0; }, "/forces/wind",
+              "the unknown key \"wind\""},
+        Fault{"UnknownHullModel", [](Json& j) { at(j, "/forces/hull/model") = "abkowitz"; },
+              "/forces/hull/model", "\"abkowitz\""},
+        Fault{"HullModelNotAString", [](Json& j) { at(j, "/forces/hull/model") = true; },
+              "/forces/hull/model", "true"},
+        Fault{"MmgHullWithoutCoefficients", [](Json& j) { at(j, "/forces/hull").erase("mmg"); },
+              "/forces/hull/mmg", "no such key"},
+        Fault{"MmgHullCoefficientMissing",
+              [](Json& j) { at(j, "/forces/hull/mmg").erase("n_vrr"); }, "/forces/hull/mmg/n_vrr",
+              "no such key"},
+        Fault{"MmgHullDraftMissing", [](Json& j) { at(j, "/forces/hull/mmg").erase("draft_m"); },
+              "/forces/hull/mmg/draft_m", "no such key"},
+        Fault{"MmgHullUnknownCoefficient", [](Json& j) { at(j, "/forces/hull/mmg/y_vv") = 0.1; },
+              "/forces/hull/mmg/y_vv", "the unknown key \"y_vv\""},
+        Fault{"MmgHullCoefficientNotANumber",
+              [](Json& j) { at(j, "/forces/hull/mmg/y_v") = "-0.315"; }, "/forces/hull/mmg/y_v",
+              "\"-0.315\""},
+        Fault{"MmgHullNegativeResistance", [](Json& j) { at(j, "/forces/hull/mmg/r0") = -0.02; },
+              "/forces/hull/mmg/r0", "-0.02"},
+        Fault{"MmgHullNegativeAddedMass", [](Json& j) { at(j, "/forces/hull/mmg/m_y") = -0.2; },
+              "/forces/hull/mmg/m_y", "-0.2"},
+        Fault{"MmgHullZeroDraft", [](Json& j) { at(j, "/forces/hull/mmg/draft_m") = 0; },
+              "/forces/hull/mmg/draft_m", "0"},
+        Fault{"MmgCoefficientsWithoutMmgHull",
+              [](Json& j) { at(j, "/forces/hull/model") = "none"; }, "/forces/hull/mmg", ""},
+        Fault{"MmgCoefficientsWithDefaultHullModel",
+              [](Json& j) { at(j, "/forces/hull").erase("model"); }, "/forces/hull/mmg", ""},
+        Fault{"UnknownRudderModel", [](Json& j) { at(j, "/forces/rudder/model") = "flap"; },
+              "/forces/rudder/model", "\"flap\""},
+        Fault{"MmgRudderWithoutConstants", [](Json& j) { at(j, "/forces/rudder").erase("mmg"); },
+              "/forces/rudder/mmg", "no such key"},
+        Fault{"MmgRudderConstantMissing",
+              [](Json& j) { at(j, "/forces/rudder/mmg").erase("gamma_r_plus"); },
+              "/forces/rudder/mmg/gamma_r_plus", "no such key"},
+        Fault{"MmgRudderTrOne", [](Json& j) { at(j, "/forces/rudder/mmg/t_r") = 1.0; },
+              "/forces/rudder/mmg/t_r", "1.0"},
+        Fault{"MmgRudderZeroLiftGradient",
+              [](Json& j) { at(j, "/forces/rudder/mmg/f_alpha") = 0.0; },
+              "/forces/rudder/mmg/f_alpha", "0.0"},
+        Fault{"MmgRudderNegativeGamma",
+              [](Json& j) { at(j, "/forces/rudder/mmg/gamma_r_minus") = -0.4; },
+              "/forces/rudder/mmg/gamma_r_minus", "-0.4"},
+        Fault{"MmgConstantsWithBlockingRudder",
+              [](Json& j) { at(j, "/forces/rudder/model") = "blocking"; }, "/forces/rudder/mmg",
+              ""},
+        Fault{"InflowWithMmgRudder", [](Json& j) { at(j, "/forces/rudder/inflow") = "slipstream"; },
+              "/forces/rudder/inflow", "\"slipstream\""},
+        Fault{"UnknownInflow",
+              [](Json& j) {
+                at(j, "/forces/rudder") = {{"model", "blocking"}, {"inflow", "wake"}};
+              },
+              "/forces/rudder/inflow", "\"wake\""},
+        Fault{"KappaWithoutActuatorDisk",
+              [](Json& j) {
+                at(j, "/forces/rudder") = {{"model", "blocking"}, {"actuator_disk_kappa", 0.5}};
+              },
+              "/forces/rudder/actuator_disk_kappa", "0.5"},
+        Fault{
+            "KappaAboveOne",
+            [](Json& j) {
+              at(j, "/forces/rudder") = {{"inflow", "actuator_disk"}, {"actuator_disk_kappa", 1.5}};
+            },
+            "/forces/rudder/actuator_disk_kappa", "1.5"},
+        Fault{"WakeFractionOne", [](Json& j) { at(j, "/forces/propulsion/wake_fraction") = 1; },
+              "/forces/propulsion/wake_fraction", "1"},
+        Fault{"NegativeWakeFraction",
+              [](Json& j) { at(j, "/forces/propulsion/wake_fraction") = -0.1; },
+              "/forces/propulsion/wake_fraction", "-0.1"},
+        Fault{"NegativeThrustDeduction",
+              [](Json& j) { at(j, "/forces/propulsion/thrust_deduction") = -0.01; },
+              "/forces/propulsion/thrust_deduction", "-0.01"},
+        Fault{"ThrustDeductionOne",
+              [](Json& j) { at(j, "/forces/propulsion/thrust_deduction") = 1.0; },
+              "/forces/propulsion/thrust_deduction", "1.0"},
+        Fault{"NegativeWakeC1", [](Json& j) { at(j, "/forces/propulsion/wake_c1") = -2; },
+              "/forces/propulsion/wake_c1", "-2"},
+        Fault{"ZeroWakeC2", [](Json& j) { at(j, "/forces/propulsion/wake_c2_minus") = 0; },
+              "/forces/propulsion/wake_c2_minus", "0"},
+        Fault{"UnknownPropulsionKey", [](Json& j) { at(j, "/forces/propulsion/wake") = 0.3; },
+              "/forces/propulsion/wake", ""},
+        Fault{"NegativeRollDamping",
+              [](Json& j) { at(j, "/forces/roll_damping/linear_n_m_s") = -1.0; },
+              "/forces/roll_damping/linear_n_m_s", "-1.0"},
+        Fault{"NegativeQuadraticRollDamping",
+              [](Json& j) { at(j, "/forces/roll_damping/quadratic_n_m_s2") = -1e-3; },
+              "/forces/roll_damping/quadratic_n_m_s2", "-0.001"},
+        Fault{"TurningRollMomentNotABool",
+              [](Json& j) { at(j, "/forces/roll_damping/turning_roll_moment") = 1; },
+              "/forces/roll_damping/turning_roll_moment", "1"},
+        Fault{"LeverWithoutTurningRollMoment",
+              [](Json& j) { at(j, "/forces/roll_damping/turning_roll_moment") = false; },
+              "/forces/roll_damping/turning_roll_lever_m", "-0.05"},
+        Fault{"LeverNotANumber",
+              [](Json& j) { at(j, "/forces/roll_damping/turning_roll_lever_m") = nullptr; },
+              "/forces/roll_damping/turning_roll_lever_m", "null"},
+        Fault{"UnknownHydrostaticsModel",
+              [](Json& j) { at(j, "/forces/hydrostatics/model") = "panel"; },
+              "/forces/hydrostatics/model", "\"panel\""},
+        Fault{"LinearWithoutGm",
+              [](Json& j) { at(j, "/forces/hydrostatics").erase("gm_transverse_m"); },
+              "/forces/hydrostatics/gm_transverse_m", "no such key"},
+        Fault{"LinearWithoutGml",
+              [](Json& j) { at(j, "/forces/hydrostatics").erase("gm_longitudinal_m"); },
+              "/forces/hydrostatics/gm_longitudinal_m", "no such key"},
+        Fault{"LinearWithoutWaterplane",
+              [](Json& j) { at(j, "/forces/hydrostatics").erase("waterplane_area_m2"); },
+              "/forces/hydrostatics/waterplane_area_m2", "no such key"},
+        Fault{"LinearNegativeGm",
+              [](Json& j) { at(j, "/forces/hydrostatics/gm_transverse_m") = -0.1; },
+              "/forces/hydrostatics/gm_transverse_m", "-0.1"},
+        Fault{"LinearZeroWaterplane",
+              [](Json& j) { at(j, "/forces/hydrostatics/waterplane_area_m2") = 0; },
+              "/forces/hydrostatics/waterplane_area_m2", "0"},
+        Fault{"GmWithMeshHydrostatics",
+              [](Json& j) { at(j, "/forces/hydrostatics/model") = "mesh"; },
+              "/forces/hydrostatics/gm_transverse_m", "0.125"},
+        Fault{"GmWithDefaultHydrostatics",
+              [](Json& j) {
+                at(j, "/forces/hydrostatics") = {{"waterplane_area_m2", 8.0}};
+              },
+              "/forces/hydrostatics/waterplane_area_m2", "8.0"},
+        Fault{"NegativeAddedMass", [](Json& j) { at(j, "/forces/added_mass/heave_kg") = -3.5; },
+              "/forces/added_mass/heave_kg", "-3.5"},
+        Fault{"AddedMassInTonnes", [](Json& j) { at(j, "/forces/added_mass/sway_t") = 3; },
+              "/forces/added_mass/sway_t", "the unknown key \"sway_t\""},
+        Fault{"NoHullWithMeshHydrostatics",
+              [](Json& j) {
+                j.erase("hull");
+                j["forces"].erase("hydrostatics");
+              },
+              "/hull", ""}),
+    [](const testing::TestParamInfo<Fault>& info) { return info.param.name; });
+
+TEST(ShipFile, ForcesMessagesReadWell) {
+  Json j = full_ship_with_forces();
+  at(j, "/forces/rudder/model") = "flap";
+  EXPECT_STREQ(error_of(j.dump()).what(),
+               "ship.json: /forces/rudder/model: expected one of blocking, low_aspect_lift, mmg, "
+               "found \"flap\"");
+  j = full_ship_with_forces();
+  at(j, "/forces/hull/model") = "none";
+  EXPECT_STREQ(error_of(j.dump()).what(),
+               ("ship.json: /forces/hull/mmg: expected no mmg: it belongs with \"model\": "
+                "\"mmg\", found " +
+                error_of(j.dump()).found())
+                   .c_str());
+  j = full_ship_with_forces();
+  at(j, "/forces/propulsion/wake_fraction") = 1.2;
+  EXPECT_STREQ(error_of(j.dump()).what(),
+               "ship.json: /forces/propulsion/wake_fraction: expected a wake fraction w_P0 in "
+               "[0, 1), found 1.2");
+}
+
 TEST(ShipFile, ExampleMessageReadsWell) {
   Json j = full_ship();
   at(j, "/rudders/1/area_m2") = -3.0;
@@ -425,6 +811,51 @@ void expect_same_ship(const Ship& a, const Ship& b) {
   EXPECT_EQ(a.constants.hull_blocking.c, b.constants.hull_blocking.c);
   EXPECT_EQ(a.constants.rudder_blocking.c, b.constants.rudder_blocking.c);
   EXPECT_EQ(a.constants.slipstream_factor, b.constants.slipstream_factor);
+  EXPECT_EQ(a.notes, b.notes);
+  const ForcesSpec &f = a.forces, &g = b.forces;
+  EXPECT_EQ(f.hull.model, g.hull.model);
+  using H = MmgHullCoefficients;
+  for (double H::*c : {&H::r0,      &H::x_vv,
+                       &H::x_vr,    &H::x_rr,
+                       &H::x_vvvv,  &H::y_v,
+                       &H::y_r,     &H::y_vvv,
+                       &H::y_vvr,   &H::y_vrr,
+                       &H::y_rrr,   &H::n_v,
+                       &H::n_r,     &H::n_vvv,
+                       &H::n_vvr,   &H::n_vrr,
+                       &H::n_rrr,   &H::m_x,
+                       &H::m_y,     &H::j_z,
+                       &H::draft_m, &H::side_force_height_m}) {
+    EXPECT_EQ(f.hull.mmg.*c, g.hull.mmg.*c);
+  }
+  EXPECT_EQ(f.rudder.model, g.rudder.model);
+  EXPECT_EQ(f.rudder.inflow, g.rudder.inflow);
+  EXPECT_EQ(f.rudder.actuator_disk_kappa, g.rudder.actuator_disk_kappa);
+  using R = MmgRudderConstants;
+  for (double R::*c : {&R::t_r, &R::a_h, &R::x_h_nd, &R::f_alpha, &R::epsilon, &R::kappa,
+                       &R::l_r_nd, &R::gamma_r_minus, &R::gamma_r_plus}) {
+    EXPECT_EQ(f.rudder.mmg.*c, g.rudder.mmg.*c);
+  }
+  EXPECT_EQ(f.propulsion.wake_fraction, g.propulsion.wake_fraction);
+  EXPECT_EQ(f.propulsion.thrust_deduction, g.propulsion.thrust_deduction);
+  EXPECT_EQ(f.propulsion.wake_c1, g.propulsion.wake_c1);
+  EXPECT_EQ(f.propulsion.wake_c2_plus, g.propulsion.wake_c2_plus);
+  EXPECT_EQ(f.propulsion.wake_c2_minus, g.propulsion.wake_c2_minus);
+  EXPECT_EQ(f.propulsion.propeller_x_nd, g.propulsion.propeller_x_nd);
+  EXPECT_EQ(f.roll_damping.linear_n_m_s, g.roll_damping.linear_n_m_s);
+  EXPECT_EQ(f.roll_damping.quadratic_n_m_s2, g.roll_damping.quadratic_n_m_s2);
+  EXPECT_EQ(f.roll_damping.turning_roll_moment, g.roll_damping.turning_roll_moment);
+  EXPECT_EQ(f.roll_damping.turning_roll_lever_m, g.roll_damping.turning_roll_lever_m);
+  EXPECT_EQ(f.hydrostatics.model, g.hydrostatics.model);
+  EXPECT_EQ(f.hydrostatics.gm_transverse_m, g.hydrostatics.gm_transverse_m);
+  EXPECT_EQ(f.hydrostatics.gm_longitudinal_m, g.hydrostatics.gm_longitudinal_m);
+  EXPECT_EQ(f.hydrostatics.waterplane_area_m2, g.hydrostatics.waterplane_area_m2);
+  EXPECT_EQ(f.added_mass.surge_kg, g.added_mass.surge_kg);
+  EXPECT_EQ(f.added_mass.sway_kg, g.added_mass.sway_kg);
+  EXPECT_EQ(f.added_mass.heave_kg, g.added_mass.heave_kg);
+  EXPECT_EQ(f.added_mass.roll_kg_m2, g.added_mass.roll_kg_m2);
+  EXPECT_EQ(f.added_mass.pitch_kg_m2, g.added_mass.pitch_kg_m2);
+  EXPECT_EQ(f.added_mass.yaw_kg_m2, g.added_mass.yaw_kg_m2);
 }
 
 TEST(ShipFile, RoundTripsThroughShipToJson) {
@@ -436,6 +867,35 @@ TEST(ShipFile, RoundTripsThroughShipToJson) {
   // A second cycle is a fixed point of the text.
   EXPECT_EQ(ship_to_json(again),
             ship_to_json(parse_ship_text(ship_to_json(again), "x", "/", {false})));
+}
+
+TEST(ShipFile, RoundTripsAFullForcesSection) {
+  Json j = full_ship_with_forces();
+  j["notes"] = {"a note", "another"};
+  const Ship original = parse(j);
+  const std::string written = ship_to_json(original);
+  const Json out = Json::parse(written);
+  // Written in full: every key of the input is in the output with the same value.
+  EXPECT_EQ(out["forces"], j["forces"]);
+  EXPECT_EQ(out["notes"], j["notes"]);
+  const Ship again = parse_ship_text(written, "again.json", "/somewhere/else", {false});
+  expect_same_ship(original, again);
+  EXPECT_EQ(written, ship_to_json(again));
+
+  // The other branches: default forces are written explicitly and read back the same.
+  Json k = full_ship();
+  k["forces"] = {
+      {"rudder",
+       {{"model", "low_aspect_lift"}, {"inflow", "actuator_disk"}, {"actuator_disk_kappa", 0.75}}},
+      {"hydrostatics", {{"model", "mesh"}}}};
+  const Ship other = parse(k);
+  const std::string other_text = ship_to_json(other);
+  const Json other_out = Json::parse(other_text);
+  EXPECT_EQ(other_out["forces"]["hull"], Json({{"model", "none"}}));
+  EXPECT_EQ(other_out["forces"]["rudder"]["actuator_disk_kappa"], 0.75);
+  EXPECT_EQ(other_out["forces"]["hydrostatics"], Json({{"model", "mesh"}}));
+  EXPECT_FALSE(other_out["forces"]["roll_damping"].contains("turning_roll_lever_m"));
+  expect_same_ship(other, parse_ship_text(other_text, "o.json", "/", {false}));
 }
 
 TEST(ShipFile, WritesTheHullPathRelativeToTheTargetFolder) {

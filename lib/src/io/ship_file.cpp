@@ -1,6 +1,7 @@
 #include "dissel/io/ship_file.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -65,7 +67,9 @@ std::string format_number(double v) {
   return buf;
 }
 
-std::string join(std::initializer_list<const char*> keys, const char* last_separator) {
+using Keys = std::span<const char* const>;
+
+std::string join(Keys keys, const char* last_separator) {
   std::string out;
   std::size_t i = 0;
   for (const char* k : keys) {
@@ -273,7 +277,27 @@ class Value {
     return {items[0].number("a finite x in m"), items[1].number("a finite y in m"),
             items[2].number("a finite z in m")};
   }
+  bool boolean(const std::string& what) const {
+    if (!json_->is_boolean()) fail(what);
+    return json_->get<bool>();
+  }
+  // A number in [lo, hi) (or [lo, hi] with `closed`).
+  double from_up_to(double lo, double hi, bool closed, const std::string& what) const {
+    const double v = number(what);
+    if (!(v >= lo && (closed ? v <= hi : v < hi))) fail(what);
+    return v;
+  }
+  // One of a fixed list of names.
+  std::string choice(std::initializer_list<const char*> names) const {
+    const std::string what = "one of " + join(Keys(names.begin(), names.size()), ", ");
+    std::string s = string(what);
+    if (std::none_of(names.begin(), names.end(), [&](const char* n) { return s == n; })) {
+      fail(what);
+    }
+    return s;
+  }
   Object object(std::initializer_list<const char*> keys) const;
+  Object object(Keys keys) const;
 
  private:
   const Json* json_;
@@ -283,7 +307,9 @@ class Value {
 
 class Object {
  public:
-  Object(const Value& value, std::initializer_list<const char*> keys) : value_(value) {
+  Object(const Value& value, std::initializer_list<const char*> keys)
+      : Object(value, Keys(keys.begin(), keys.size())) {}
+  Object(const Value& value, Keys keys) : value_(value) {
     const std::string list = "an object with the keys " + join(keys, " and ");
     if (!value.json().is_object()) value.fail(list);
     for (const auto& item : value.json().items()) {
@@ -325,7 +351,9 @@ class Object {
         found += (i == 0 ? "" : " and ") + ("\"" + present[i] + "\"");
       }
       throw InputError(value_.source(), value_.pointer(),
-                       "exactly one of the keys " + join(alternatives, " or "), found);
+                       "exactly one of the keys " +
+                           join(Keys(alternatives.begin(), alternatives.size()), " or "),
+                       found);
     }
     return present.front();
   }
@@ -341,6 +369,7 @@ class Object {
 };
 
 Object Value::object(std::initializer_list<const char*> keys) const { return Object(*this, keys); }
+Object Value::object(Keys keys) const { return Object(*this, keys); }
 
 // ---------------------------------------------------------------------------------------
 // Sections of the schema, one function each (docs/ship-file.md follows the same order).
@@ -551,10 +580,294 @@ ModelConstants read_model_constants(const Object& o) {
   return m;
 }
 
-void read_notes(const Value& v) {
+std::vector<std::string> read_notes(const Value& v) {
   const char* what = "a string or an array of strings";
-  if (v.json().is_string()) return;
-  for (const Value& line : v.array(what)) line.string(what);
+  if (v.json().is_string()) return {v.string(what)};
+  std::vector<std::string> lines;
+  for (const Value& line : v.array(what)) lines.push_back(line.string(what));
+  return lines;
+}
+
+// ---------------------------------------------------------------------------------------
+// The "forces" section. The MMG coefficient sets are tables, so that the reader and the
+// writer cannot disagree about a key.
+
+enum class Limit { kFinite, kNonNegative, kPositive, kFraction };
+
+template <typename Struct>
+struct Coefficient {
+  const char* key;
+  double Struct::*field;
+  Limit limit;
+  const char* what;  // what is expected, for the message
+};
+
+double read_limited(const Value& v, Limit limit, const std::string& what) {
+  switch (limit) {
+    case Limit::kFinite:
+      return v.number(what);
+    case Limit::kNonNegative:
+      return v.non_negative(what);
+    case Limit::kPositive:
+      return v.positive(what);
+    case Limit::kFraction:
+      return v.from_up_to(0.0, 1.0, false, what);
+  }
+  return 0.0;
+}
+
+using HullCoefficient = Coefficient<MmgHullCoefficients>;
+constexpr HullCoefficient kMmgHull[] = {
+    {"r0", &MmgHullCoefficients::r0, Limit::kNonNegative, "a resistance coefficient R'_0 >= 0"},
+    {"x_vv", &MmgHullCoefficients::x_vv, Limit::kFinite, "a finite derivative X'_vv"},
+    {"x_vr", &MmgHullCoefficients::x_vr, Limit::kFinite, "a finite derivative X'_vr"},
+    {"x_rr", &MmgHullCoefficients::x_rr, Limit::kFinite, "a finite derivative X'_rr"},
+    {"x_vvvv", &MmgHullCoefficients::x_vvvv, Limit::kFinite, "a finite derivative X'_vvvv"},
+    {"y_v", &MmgHullCoefficients::y_v, Limit::kFinite, "a finite derivative Y'_v"},
+    {"y_r", &MmgHullCoefficients::y_r, Limit::kFinite, "a finite derivative Y'_r"},
+    {"y_vvv", &MmgHullCoefficients::y_vvv, Limit::kFinite, "a finite derivative Y'_vvv"},
+    {"y_vvr", &MmgHullCoefficients::y_vvr, Limit::kFinite, "a finite derivative Y'_vvr"},
+    {"y_vrr", &MmgHullCoefficients::y_vrr, Limit::kFinite, "a finite derivative Y'_vrr"},
+    {"y_rrr", &MmgHullCoefficients::y_rrr, Limit::kFinite, "a finite derivative Y'_rrr"},
+    {"n_v", &MmgHullCoefficients::n_v, Limit::kFinite, "a finite derivative N'_v"},
+    {"n_r", &MmgHullCoefficients::n_r, Limit::kFinite, "a finite derivative N'_r"},
+    {"n_vvv", &MmgHullCoefficients::n_vvv, Limit::kFinite, "a finite derivative N'_vvv"},
+    {"n_vvr", &MmgHullCoefficients::n_vvr, Limit::kFinite, "a finite derivative N'_vvr"},
+    {"n_vrr", &MmgHullCoefficients::n_vrr, Limit::kFinite, "a finite derivative N'_vrr"},
+    {"n_rrr", &MmgHullCoefficients::n_rrr, Limit::kFinite, "a finite derivative N'_rrr"},
+    {"m_x", &MmgHullCoefficients::m_x, Limit::kNonNegative, "an added mass m'_x >= 0"},
+    {"m_y", &MmgHullCoefficients::m_y, Limit::kNonNegative, "an added mass m'_y >= 0"},
+    {"j_z", &MmgHullCoefficients::j_z, Limit::kNonNegative, "an added yaw inertia J'_z >= 0"},
+    {"draft_m", &MmgHullCoefficients::draft_m, Limit::kPositive,
+     "a positive draft in m (d of the non-dimensionalisation)"},
+    {"side_force_height_m", &MmgHullCoefficients::side_force_height_m, Limit::kFinite,
+     "a finite height in m above the baseline"},
+};
+
+using RudderCoefficient = Coefficient<MmgRudderConstants>;
+constexpr RudderCoefficient kMmgRudder[] = {
+    {"t_r", &MmgRudderConstants::t_r, Limit::kFraction,
+     "a steering resistance deduction t_R in [0, 1)"},
+    {"a_h", &MmgRudderConstants::a_h, Limit::kFinite, "a finite rudder force increase factor a_H"},
+    {"x_h_nd", &MmgRudderConstants::x_h_nd, Limit::kFinite,
+     "a finite position x'_H of the additional lateral force (of Lpp from midships)"},
+    {"f_alpha", &MmgRudderConstants::f_alpha, Limit::kPositive,
+     "a positive lift gradient f_alpha in 1/rad"},
+    {"epsilon", &MmgRudderConstants::epsilon, Limit::kPositive,
+     "a positive wake ratio epsilon = (1 - w_R)/(1 - w_P)"},
+    {"kappa", &MmgRudderConstants::kappa, Limit::kNonNegative,
+     "a propeller-wash correction kappa >= 0"},
+    {"l_r_nd", &MmgRudderConstants::l_r_nd, Limit::kFinite,
+     "a finite effective longitudinal position l'_R (of Lpp)"},
+    {"gamma_r_minus", &MmgRudderConstants::gamma_r_minus, Limit::kNonNegative,
+     "a flow-straightening coefficient gamma_R >= 0 (for beta_R < 0)"},
+    {"gamma_r_plus", &MmgRudderConstants::gamma_r_plus, Limit::kNonNegative,
+     "a flow-straightening coefficient gamma_R >= 0 (for beta_R >= 0)"},
+};
+
+template <typename Struct, std::size_t N>
+std::array<const char*, N> keys_of(const Coefficient<Struct> (&table)[N]) {
+  std::array<const char*, N> keys{};
+  for (std::size_t i = 0; i < N; ++i) keys[i] = table[i].key;
+  return keys;
+}
+
+// Every coefficient of the table, each required.
+template <typename Struct, std::size_t N>
+Struct read_coefficients(const Value& v, const Coefficient<Struct> (&table)[N]) {
+  const std::array<const char*, N> keys = keys_of(table);
+  const Object o = v.object(Keys(keys));
+  Struct s;
+  for (const Coefficient<Struct>& c : table) s.*c.field = read_limited(o[c.key], c.limit, c.what);
+  return s;
+}
+
+template <typename Struct, std::size_t N>
+nlohmann::ordered_json coefficients_json(const Struct& s, const Coefficient<Struct> (&table)[N]) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const Coefficient<Struct>& c : table) j[c.key] = s.*c.field;
+  return j;
+}
+
+// A key that only means something with another setting is refused without it, rather than
+// silently ignored (coefficients written for a model the file does not choose).
+void refuse_without(const Object& o, const char* key, bool allowed, const std::string& belongs) {
+  if (o.has(key) && !allowed)
+    o[key].fail("no " + std::string(key) + ": it belongs with " + belongs);
+}
+
+HullForceSpec read_hull_forces(const Object& o) {
+  HullForceSpec h;
+  if (auto v = o.optional("model")) h.model = v->choice({"mmg", "none"});
+  refuse_without(o, "mmg", h.model == "mmg", "\"model\": \"mmg\"");
+  if (h.model == "mmg") h.mmg = read_coefficients(o["mmg"], kMmgHull);
+  return h;
+}
+
+RudderModelSpec read_rudder_model(const Object& o) {
+  RudderModelSpec r;
+  if (auto v = o.optional("model")) r.model = v->choice({"blocking", "low_aspect_lift", "mmg"});
+  const bool mmg = r.model == "mmg";
+  // The MMG rudder has its own inflow model (epsilon, kappa and the propeller wash).
+  refuse_without(o, "inflow", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
+  if (auto v = o.optional("inflow")) r.inflow = v->choice({"slipstream", "actuator_disk"});
+  refuse_without(o, "actuator_disk_kappa", !mmg && r.inflow == "actuator_disk",
+                 "\"inflow\": \"actuator_disk\"");
+  if (auto v = o.optional("actuator_disk_kappa")) {
+    r.actuator_disk_kappa = v->from_up_to(
+        0.0, 1.0, true, "a share in [0, 1] of the far-wake velocity increase at the rudder");
+  }
+  refuse_without(o, "mmg", mmg, "\"model\": \"mmg\"");
+  if (mmg) r.mmg = read_coefficients(o["mmg"], kMmgRudder);
+  return r;
+}
+
+PropulsionSpec read_propulsion(const Object& o) {
+  PropulsionSpec p;
+  if (auto v = o.optional("wake_fraction")) {
+    p.wake_fraction = v->from_up_to(0.0, 1.0, false, "a wake fraction w_P0 in [0, 1)");
+  }
+  if (auto v = o.optional("thrust_deduction")) {
+    p.thrust_deduction = v->from_up_to(0.0, 1.0, false, "a thrust deduction t_P in [0, 1)");
+  }
+  if (auto v = o.optional("wake_c1")) p.wake_c1 = v->non_negative("a wake constant C_1 >= 0");
+  if (auto v = o.optional("wake_c2_plus")) {
+    p.wake_c2_plus = v->positive("a positive wake constant C_2 for beta_P > 0");
+  }
+  if (auto v = o.optional("wake_c2_minus")) {
+    p.wake_c2_minus = v->positive("a positive wake constant C_2 for beta_P <= 0");
+  }
+  if (auto v = o.optional("propeller_x_nd")) {
+    p.propeller_x_nd = v->number("a finite propeller position x'_P (of Lpp from midships)");
+  }
+  return p;
+}
+
+RollDampingSpec read_roll_damping(const Object& o) {
+  RollDampingSpec r;
+  if (auto v = o.optional("linear_n_m_s")) {
+    r.linear_n_m_s = v->non_negative("a linear roll damping b1 >= 0 in N m s");
+  }
+  if (auto v = o.optional("quadratic_n_m_s2")) {
+    r.quadratic_n_m_s2 = v->non_negative("a quadratic roll damping b2 >= 0 in N m s^2");
+  }
+  if (auto v = o.optional("turning_roll_moment")) {
+    r.turning_roll_moment = v->boolean("true or false");
+  }
+  refuse_without(o, "turning_roll_lever_m", r.turning_roll_moment, "\"turning_roll_moment\": true");
+  if (auto v = o.optional("turning_roll_lever_m")) {
+    r.turning_roll_lever_m = v->number("a finite roll lever R1 in m");
+  }
+  return r;
+}
+
+HydrostaticsSpec read_hydrostatics(const Object& o) {
+  HydrostaticsSpec h;
+  if (auto v = o.optional("model")) h.model = v->choice({"mesh", "linear"});
+  const bool linear = h.model == "linear";
+  struct Declared {
+    const char* key;
+    double HydrostaticsSpec::*field;
+    const char* what;
+  };
+  const Declared declared[] = {
+      {"gm_transverse_m", &HydrostaticsSpec::gm_transverse_m, "a positive transverse GM in m"},
+      {"gm_longitudinal_m", &HydrostaticsSpec::gm_longitudinal_m,
+       "a positive longitudinal GM in m"},
+      {"waterplane_area_m2", &HydrostaticsSpec::waterplane_area_m2,
+       "a positive waterplane area in m^2"},
+  };
+  for (const Declared& d : declared) {
+    refuse_without(o, d.key, linear, "\"model\": \"linear\"");
+    if (linear) h.*d.field = o[d.key].positive(d.what);
+  }
+  return h;
+}
+
+AddedMassSpec read_added_mass(const Object& o) {
+  AddedMassSpec a;
+  struct Entry {
+    const char* key;
+    double AddedMassSpec::*field;
+    const char* what;
+  };
+  const Entry entries[] = {
+      {"surge_kg", &AddedMassSpec::surge_kg, "an added mass in surge >= 0 in kg"},
+      {"sway_kg", &AddedMassSpec::sway_kg, "an added mass in sway >= 0 in kg"},
+      {"heave_kg", &AddedMassSpec::heave_kg, "an added mass in heave >= 0 in kg"},
+      {"roll_kg_m2", &AddedMassSpec::roll_kg_m2, "an added inertia in roll >= 0 in kg m^2"},
+      {"pitch_kg_m2", &AddedMassSpec::pitch_kg_m2, "an added inertia in pitch >= 0 in kg m^2"},
+      {"yaw_kg_m2", &AddedMassSpec::yaw_kg_m2, "an added inertia in yaw >= 0 in kg m^2"},
+  };
+  for (const Entry& e : entries) {
+    if (auto v = o.optional(e.key)) a.*e.field = v->non_negative(e.what);
+  }
+  return a;
+}
+
+ForcesSpec read_forces(const Object& o) {
+  ForcesSpec f;
+  if (auto v = o.optional("hull")) f.hull = read_hull_forces(v->object({"model", "mmg"}));
+  if (auto v = o.optional("rudder")) {
+    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "mmg"}));
+  }
+  if (auto v = o.optional("propulsion")) {
+    f.propulsion = read_propulsion(v->object({"wake_fraction", "thrust_deduction", "wake_c1",
+                                              "wake_c2_plus", "wake_c2_minus", "propeller_x_nd"}));
+  }
+  if (auto v = o.optional("roll_damping")) {
+    f.roll_damping = read_roll_damping(v->object(
+        {"linear_n_m_s", "quadratic_n_m_s2", "turning_roll_moment", "turning_roll_lever_m"}));
+  }
+  if (auto v = o.optional("hydrostatics")) {
+    f.hydrostatics = read_hydrostatics(
+        v->object({"model", "gm_transverse_m", "gm_longitudinal_m", "waterplane_area_m2"}));
+  }
+  if (auto v = o.optional("added_mass")) {
+    f.added_mass = read_added_mass(
+        v->object({"surge_kg", "sway_kg", "heave_kg", "roll_kg_m2", "pitch_kg_m2", "yaw_kg_m2"}));
+  }
+  return f;
+}
+
+nlohmann::ordered_json forces_json(const ForcesSpec& f) {
+  using Out = nlohmann::ordered_json;
+  Out j;
+  j["hull"] = {{"model", f.hull.model}};
+  if (f.hull.model == "mmg") j["hull"]["mmg"] = coefficients_json(f.hull.mmg, kMmgHull);
+  Out& rudder = j["rudder"] = {{"model", f.rudder.model}};
+  if (f.rudder.model == "mmg") {
+    rudder["mmg"] = coefficients_json(f.rudder.mmg, kMmgRudder);
+  } else {
+    rudder["inflow"] = f.rudder.inflow;
+    if (f.rudder.inflow == "actuator_disk") {
+      rudder["actuator_disk_kappa"] = f.rudder.actuator_disk_kappa;
+    }
+  }
+  const PropulsionSpec& p = f.propulsion;
+  j["propulsion"] = {{"wake_fraction", p.wake_fraction},
+                     {"thrust_deduction", p.thrust_deduction},
+                     {"wake_c1", p.wake_c1},
+                     {"wake_c2_plus", p.wake_c2_plus},
+                     {"wake_c2_minus", p.wake_c2_minus},
+                     {"propeller_x_nd", p.propeller_x_nd}};
+  const RollDampingSpec& r = f.roll_damping;
+  Out& roll = j["roll_damping"] = {{"linear_n_m_s", r.linear_n_m_s},
+                                   {"quadratic_n_m_s2", r.quadratic_n_m_s2},
+                                   {"turning_roll_moment", r.turning_roll_moment}};
+  if (r.turning_roll_moment) roll["turning_roll_lever_m"] = r.turning_roll_lever_m;
+  const HydrostaticsSpec& h = f.hydrostatics;
+  Out& hydro = j["hydrostatics"] = {{"model", h.model}};
+  if (h.model == "linear") {
+    hydro["gm_transverse_m"] = h.gm_transverse_m;
+    hydro["gm_longitudinal_m"] = h.gm_longitudinal_m;
+    hydro["waterplane_area_m2"] = h.waterplane_area_m2;
+  }
+  const AddedMassSpec& a = f.added_mass;
+  j["added_mass"] = {{"surge_kg", a.surge_kg},       {"sway_kg", a.sway_kg},
+                     {"heave_kg", a.heave_kg},       {"roll_kg_m2", a.roll_kg_m2},
+                     {"pitch_kg_m2", a.pitch_kg_m2}, {"yaw_kg_m2", a.yaw_kg_m2}};
+  return j;
 }
 
 TriangleMesh build_hull(const HullSource& h, const std::string& source) {
@@ -563,6 +876,8 @@ TriangleMesh build_hull(const HullSource& h, const std::string& source) {
       return load_stl_mesh(h.path);
     case HullSource::Kind::kOffsets:
       return mesh_from_offsets(read_offsets_csv(h.path), h.girth_points);
+    case HullSource::Kind::kNone:
+      return {};
     case HullSource::Kind::kWigley:
       try {
         return make_wigley({h.wigley_length_m, h.wigley_beam_m, h.wigley_draft_m, h.wigley_depth_m,
@@ -614,17 +929,31 @@ Ship parse_ship_text(std::string_view text, const std::string& source,
   const Value root(json, "", source);
   const Object o =
       root.object({"name", "notes", "water", "hull", "particulars", "mass", "centre_of_gravity",
-                   "radii_of_gyration", "rudders", "propellers", "model_constants"});
+                   "radii_of_gyration", "rudders", "propellers", "model_constants", "forces"});
   Ship ship;
   ship.source_file = source;
   ship.name = o["name"].non_empty_string("a non-empty ship name");
-  if (auto v = o.optional("notes")) read_notes(*v);
+  if (auto v = o.optional("notes")) ship.notes = read_notes(*v);
   if (auto v = o.optional("water")) {
     ship.water =
         read_water(v->object({"density_kg_m3", "kinematic_viscosity_m2_s", "gravity_m_s2"}));
   }
-  ship.hull_source =
-      read_hull(o["hull"].object({"stl", "offsets", "girth_points", "wigley"}), base_dir);
+  // The forces first: whether the hull may be absent depends on the hydrostatics model.
+  if (auto v = o.optional("forces")) {
+    ship.forces = read_forces(
+        v->object({"hull", "rudder", "propulsion", "roll_damping", "hydrostatics", "added_mass"}));
+  }
+  if (auto v = o.optional("hull")) {
+    ship.hull_source = read_hull(v->object({"stl", "offsets", "girth_points", "wigley"}), base_dir);
+  } else if (ship.forces.hydrostatics.model == "linear") {
+    ship.hull_source = HullSource{};
+    ship.hull_source.kind = HullSource::Kind::kNone;
+  } else {
+    throw InputError(source, "/hull",
+                     "a hull (stl, offsets or wigley), which body-exact hydrostatics needs",
+                     "none (set forces.hydrostatics.model to \"linear\" for a ship without a "
+                     "hull mesh)");
+  }
   ship.particulars =
       read_particulars(o["particulars"].object({"length_pp_m", "beam_m", "draft_m", "depth_m"}));
   ship.mass_kg = read_mass(o["mass"].object({"displacement_t", "mass_kg"}));
@@ -655,6 +984,7 @@ std::string ship_to_json(const Ship& ship, const std::filesystem::path& relative
   using Out = nlohmann::ordered_json;
   Out j;
   j["name"] = ship.name;
+  if (!ship.notes.empty()) j["notes"] = ship.notes;
   j["water"] = {{"density_kg_m3", ship.water.density_kg_m3},
                 {"kinematic_viscosity_m2_s", ship.water.kinematic_viscosity_m2_s},
                 {"gravity_m_s2", ship.water.gravity_m_s2}};
@@ -672,6 +1002,8 @@ std::string ship_to_json(const Ship& ship, const std::filesystem::path& relative
                              {"draft_m", h.wigley_draft_m},   {"depth_m", h.wigley_depth_m},
                              {"stations", h.wigley_stations}, {"waterlines", h.wigley_waterlines}};
       break;
+    case HullSource::Kind::kNone:
+      break;  // no "hull": the file's hydrostatics are "linear"
   }
   const Particulars& p = ship.particulars;
   j["particulars"] = {{"length_pp_m", p.length_pp_m},
@@ -715,6 +1047,7 @@ std::string ship_to_json(const Ship& ship, const std::filesystem::path& relative
   j["model_constants"] = {{"hull_blocking", {{"c", ship.constants.hull_blocking.c}}},
                           {"rudder_blocking", {{"c", ship.constants.rudder_blocking.c}}},
                           {"slipstream_factor", ship.constants.slipstream_factor}};
+  j["forces"] = forces_json(ship.forces);
   return j.dump(2) + "\n";
 }
 

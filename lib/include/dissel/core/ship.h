@@ -65,7 +65,9 @@ struct ModelConstants {
 };
 
 struct HullSource {
-  enum class Kind { kStl, kOffsets, kWigley } kind = Kind::kStl;
+  // kNone: the ship file has no "hull" (allowed only with forces.hydrostatics.model
+  // "linear"); Ship::hull is then empty.
+  enum class Kind { kStl, kOffsets, kWigley, kNone } kind = Kind::kStl;
   std::string path;          // absolute path of the STL or offsets file (resolved at parse)
   int girth_points = 25;     // offsets: points per half-section after resampling
   // Wigley generator inputs.
@@ -158,6 +160,7 @@ struct ForcesSpec {
 struct Ship {
   std::string name;
   std::string source_file;  // the JSON file it came from
+  std::vector<std::string> notes;  // the file's "notes", one string a line; written back
   Water water;
   Particulars particulars;
   HullSource hull_source;
