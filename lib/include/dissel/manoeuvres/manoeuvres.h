@@ -1,0 +1,59 @@
+// Standard manoeuvres on the simulator: the approach condition (propeller rate at the
+// self-propulsion point of the approach speed, then held), turning circles, zigzags, an
+// arbitrary rudder history, and steady captive (towed) conditions. Each returns the
+// simulation result; measures.h turns a result into the ITTC/IMO measures.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dissel/dynamics/simulation.h"
+#include "dissel/manoeuvres/measures.h"
+
+namespace dissel {
+
+struct ManoeuvreSetup {
+  double approach_speed_m_s = 0.0;
+  std::optional<double> propeller_rps;  // given, or solved at the self-propulsion point
+  double initial_heading_rad = 0.0;
+  double approach_time_s = 10.0;       // straight run before the execute
+  double duration_s = 600.0;           // after the execute
+  double output_interval_s = 0.5;
+  IntegratorOptions integrator;
+};
+
+struct ManoeuvreRun {
+  SimulationResult result;
+  double propeller_rps = 0.0;
+  bool propeller_rps_solved = false;
+  double execute_time_s = 0.0;
+};
+
+ManoeuvreRun run_turning(const SimulationModel& model, const ModelParameters<double>& params,
+                         const ManoeuvreSetup& setup, double rudder_rad);
+// The zigzag delta/psi with the first rudder order +delta (a starboard first turn) for a
+// positive `rudder_rad`.
+ManoeuvreRun run_zigzag(const SimulationModel& model, const ModelParameters<double>& params,
+                        const ManoeuvreSetup& setup, double rudder_rad, double check_rad);
+// A rudder history (time from the start of the run, angle); no approach phase.
+ManoeuvreRun run_rudder_history(const SimulationModel& model, const ModelParameters<double>& params,
+                                const ManoeuvreSetup& setup, std::vector<double> time_s,
+                                std::vector<double> rudder_rad);
+
+std::vector<TrackSample> track_samples(const SimulationResult& result);
+
+// A steady captive condition, in dissel's frame: the ship towed at `speed_m_s` with drift
+// angle beta = atan2(v, u), rudder delta and heel phi fixed, free to sink and trim at rest.
+struct CaptiveCondition {
+  double drift_rad = 0, rudder_rad = 0, heel_rad = 0, speed_m_s = 0;
+  std::optional<double> propeller_rps;  // default: self-propulsion at the speed
+};
+struct CaptiveForces {
+  Wrench<double> hydrodynamic;  // hull + rudder + propeller, no hydrostatics or gravity
+  double propeller_rps = 0;
+};
+CaptiveForces captive_forces(const SimulationModel& model, const ModelParameters<double>& params,
+                             const CaptiveCondition& condition);
+
+}  // namespace dissel

@@ -1,0 +1,50 @@
+// Cost of whole manoeuvres: a 600 s full-scale turning circle of the 5514 with body-exact
+// hydrostatics on every right-hand-side evaluation (offsets hull, about 5200 facets), and
+// an MMG-only turning circle of the KVLCC2 L7 model (linear restoring). The real-time factor
+// is simulated time over wall time.
+// Run: build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+void turning(benchmark::State& state, const char* ship_file, double speed, double rudder_deg,
+             double duration, double step) {
+  const dissel::SimulationModel model = dissel::build_simulation_model(
+      dissel::load_ship(std::string(DISSEL_SOURCE_DIR) + "/data/ships/" + ship_file));
+  dissel::ManoeuvreSetup setup;
+  setup.approach_speed_m_s = speed;
+  setup.approach_time_s = 0.0;
+  setup.duration_s = duration;
+  setup.output_interval_s = 1.0;
+  setup.integrator.time_step_s = step;
+  setup.propeller_rps = 1.0;  // the solve is set-up cost, not the time loop's
+  int evaluations = 0;
+  for (auto _ : state) {
+    const auto run = dissel::run_turning(model, model.parameters, setup, rudder_deg * kDeg);
+    evaluations = run.result.rhs_evaluations;
+    benchmark::DoNotOptimize(run.result.records.back().state(0));
+  }
+  state.counters["rhs_evaluations"] = evaluations;
+  state.counters["real_time_factor"] =
+      benchmark::Counter(duration * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_Turning5514BodyExact600s(benchmark::State& state) {
+  turning(state, "5514.json", 9.26, 35.0, 600.0, 0.5);
+}
+BENCHMARK(BM_Turning5514BodyExact600s)->Unit(benchmark::kMillisecond);
+
+void BM_TurningKvlcc2Mmg(benchmark::State& state) {
+  // Model scale: 1.1725 m/s, about 100 s (about 1.5 turns) with a 0.05 s step.
+  turning(state, "kvlcc2-l7.json", 1.1725, -35.0, 100.0, 0.05);
+}
+BENCHMARK(BM_TurningKvlcc2Mmg)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

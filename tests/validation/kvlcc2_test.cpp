@@ -1,0 +1,78 @@
+// The KVLCC2 L7 model with the MMG standard method (published constants, nothing tuned):
+// the 35 deg port turning circle against the SIMMAN 2008 free-running test (advance 3.11
+// Lpp, tactical diameter 3.08 Lpp; ../shared/data/kvlcc2/free_running_turning.csv), and the
+// straight run that must hold its course, speed and attitude.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dissel/io/csv.h"
+#include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+#include "support/test_util.h"
+
+namespace dissel {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+SimulationModel kvlcc2() {
+  return build_simulation_model(load_ship(test::project_path("data/ships/kvlcc2-l7.json")));
+}
+
+TEST(Kvlcc2, PortTurningCircleMatchesTheFreeRunningTestWithinFivePercent) {
+  const std::string data = test::shared_data_path("kvlcc2/free_running_turning.csv");
+  DISSEL_REQUIRE_FILE(data);
+  const CsvTable table = read_csv(data);
+  double advance = 0, tactical = 0;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const std::string q = table.rows[i].cells[table.column("quantity")];
+    if (q == "advance") advance = table.number(i, table.column("measured"));
+    if (q == "tactical_diameter") tactical = table.number(i, table.column("measured"));
+  }
+  ASSERT_GT(advance, 0);
+  ASSERT_GT(tactical, 0);
+  const SimulationModel model = kvlcc2();
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;  // propeller at the self-propulsion point of this speed
+  setup.duration_s = 120.0;
+  setup.integrator.time_step_s = 0.05;
+  const ManoeuvreRun run = run_turning(model, model.parameters, setup, -35.0 * kDeg);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  const TurningMeasures m = turning_measures(track_samples(run.result), run.execute_time_s, "kvlcc2");
+  const double lpp = model.ship.particulars.length_pp_m;
+  ASSERT_TRUE(m.advance_m && m.tactical_diameter_m);
+  EXPECT_NEAR(*m.advance_m / lpp / advance, 1.0, 0.05) << "advance " << *m.advance_m / lpp << " Lpp";
+  EXPECT_NEAR(*m.tactical_diameter_m / lpp / tactical, 1.0, 0.05)
+      << "tactical diameter " << *m.tactical_diameter_m / lpp << " Lpp";
+  // A port turn heels the ship outward, to starboard, and slows it down.
+  ASSERT_TRUE(m.steady_heel_rad && m.speed_loss_ratio);
+  EXPECT_GT(*m.steady_heel_rad, 0.0);
+  EXPECT_GT(*m.speed_loss_ratio, 0.2);
+}
+
+TEST(Kvlcc2, SelfPropelledStraightRunHoldsCourseSpeedAndAttitude) {
+  const SimulationModel model = kvlcc2();
+  const double rps = self_propulsion_rps(model, model.parameters, 1.1725);
+  // With R0' = 0.022 and w_P0 = 0.40 the MMG constants balance at about 11.8 rps; the
+  // free-running test's 17.95 rps would give 130 N of thrust against 49 N of resistance
+  // (docs/validation.md).
+  EXPECT_GT(rps, 5.0);
+  EXPECT_LT(rps, 17.95);
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.duration_s = 200.0;
+  const ManoeuvreRun run = run_turning(model, model.parameters, setup, 0.0);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  const StateVector<double> first = run.result.records.front().state;
+  const StateVector<double> last = run.result.records.back().state;
+  EXPECT_NEAR(last(kYaw), first(kYaw), 1e-9);
+  EXPECT_NEAR(last(kU), first(kU), 1e-6);
+  EXPECT_NEAR(last(kV), 0.0, 1e-9);
+  EXPECT_NEAR(last(kRoll), first(kRoll), 1e-9);
+  EXPECT_NEAR(last(kZ), first(kZ), 1e-6);
+  EXPECT_NEAR(last(kY), first(kY), 1e-6);
+}
+
+}  // namespace
+}  // namespace dissel
