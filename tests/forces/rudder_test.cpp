@@ -1,0 +1,174 @@
+// The spec's rudder (section 5): forces against [15], [16], [12] in closed form; the effective
+// angle of attack includes drift and yaw rate; blocking theory removes L_object W_block of
+// area; the steering gear respects its rate; derivatives through the right-hand side are
+// exact (Jets against central differences).
+#include "dissel/forces/rudder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dissel/dynamics/rhs.h"
+#include "dissel/dynamics/simulation.h"
+#include "dissel/io/ship_file.h"
+#include "support/test_util.h"
+
+namespace dissel {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Ship one_rudder_ship() {
+  Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
+  ship.forces = ForcesSpec{};
+  return ship;
+}
+
+KinematicState<double> moving(double u, double v, double r) {
+  StateVector<double> x = StateVector<double>::Zero();
+  x(kU) = u, x(kV) = v, x(kR) = r;
+  return kinematic_state(x);
+}
+
+TEST(Rudder, SpecFormulasStraightAhead) {
+  const Ship ship = one_rudder_ship();
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.6;
+  const double u = 5.0, delta = 20 * kDeg, rho = ship.water.density_kg_m3;
+  const auto out = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, 0, 0), delta, PropellerOutput<double>{});
+  const double ur = 1.6 * u, q = 0.5 * rho * ur * ur * rd.area_m2;
+  EXPECT_NEAR(out.wrench.force.x(), -q * std::sin(delta) * std::sin(delta), 1e-9 * q);      // [15]
+  EXPECT_NEAR(out.wrench.force.y(), q * std::sin(delta) * std::cos(delta), 1e-9 * q);       // [16]
+  const double r3 = rd.position_m.x() - ship.centre_of_gravity_m.x();
+  EXPECT_NEAR(out.wrench.moment.z(), 0.25 * rho * ur * ur * rd.area_m2 * std::sin(2 * delta) * r3,
+              1e-9 * q * std::abs(r3));  // [12]
+  EXPECT_LT(out.wrench.moment.z(), 0.0);  // positive rudder turns the bow to starboard
+}
+
+TEST(Rudder, DriftAndYawRateEnterTheAngleOfAttack) {
+  const Ship ship = one_rudder_ship();
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.0;
+  const double u = 4.0;
+  const double x_r = rd.position_m.x() - ship.centre_of_gravity_m.x();
+  // A yaw rate r moves the rudder sideways at r x_r; with v = -r x_r the inflow is straight.
+  const double r = 0.02;
+  const auto straight = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, -r * x_r, r), 0.0,
+                                      PropellerOutput<double>{});
+  EXPECT_NEAR(straight.wrench.force.y(), 0.0, 1e-9);
+  // The same rudder angle as the inflow angle gives no force either.
+  const double v = 0.5;
+  const auto aligned = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, v, 0.0), std::atan2(v, u),
+                                     PropellerOutput<double>{});
+  EXPECT_NEAR(aligned.wrench.force.y(), 0.0, 1e-9);
+  // Drift to port (v > 0) at zero rudder pushes the stern to starboard.
+  const auto drifting = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, v, 0.0), 0.0,
+                                      PropellerOutput<double>{});
+  EXPECT_LT(drifting.wrench.force.y(), 0.0);
+}
+
+TEST(Rudder, BlockingRemovesTheEffectArea) {
+  const Ship ship = one_rudder_ship();
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.0;
+  p.rudder_blocking = {0.8, 0.3, 0.0, 0.0};
+  p.rudder_blocking_terms = 2;
+  const double u = 4.0, r = -0.03, delta = 25 * kDeg;
+  const double x_r = rd.position_m.x() - ship.centre_of_gravity_m.x();
+  const auto k = moving(u, -r * x_r, r);  // straight inflow: alpha = delta
+  const auto out = rudder_forces(ship, ship.centre_of_gravity_m, p, k, delta, PropellerOutput<double>{});
+  const double theta_omega = delta * std::abs(r);
+  const double w = 0.8 * theta_omega + 0.3 * std::pow(theta_omega, 3);  // [BK4]
+  EXPECT_NEAR(out.effective_area_m2, rd.area_m2 - rd.span_m * w, 1e-12);  // [BK3]
+  // In a captive condition (no yaw rate) there is no effect area at all.
+  const auto captive = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, 0, 0), delta,
+                                     PropellerOutput<double>{});
+  EXPECT_NEAR(captive.effective_area_m2, rd.area_m2, 1e-12);
+}
+
+TEST(Rudder, LowAspectLiftIsThePapersEmpiricalLine) {
+  Ship ship = one_rudder_ship();
+  ship.forces.rudder.model = "low_aspect_lift";
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.6;
+  const double u = 5.0, delta = 10 * kDeg, ur = 1.6 * u;
+  const auto out = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, 0, 0), delta, PropellerOutput<double>{});
+  // c_l = 5.7 theta_deg pi / 180, F_l = 0.5 c_l A0 rho ur^2.
+  EXPECT_NEAR(out.wrench.force.y(), 0.5 * 5.7 * 10 * kDeg * rd.area_m2 * ship.water.density_kg_m3 * ur * ur, 1e-6);
+}
+
+TEST(SteeringGear, MovesAtItsRateLimit) {
+  Ship ship = one_rudder_ship();
+  const SimulationModel model = build_simulation_model(ship);
+  const Rudder& gear = model.ship.rudders.front();
+  SimulationSetup setup;
+  setup.initial_state = rest_state(model, 3.0, 0.0);
+  setup.duration_s = 30.0;
+  setup.output_interval_s = 0.1;
+  setup.integrator.time_step_s = 0.02;
+  StepRudder order(1.0, 35 * kDeg);
+  const SimulationResult r = simulate(model, model.parameters, setup, order);
+  ASSERT_TRUE(r.completed) << r.message;
+  for (std::size_t i = 1; i < r.records.size(); ++i) {
+    const double rate = (r.records[i].state(kRudder) - r.records[i - 1].state(kRudder)) /
+                        (r.records[i].time_s - r.records[i - 1].time_s);
+    EXPECT_LE(std::abs(rate), gear.max_rate_rad_s * (1 + 1e-9)) << "t = " << r.records[i].time_s;
+  }
+  // 35 deg at the gear's rate, plus the gear's 0.2 s time constant to settle.
+  const double travel_time = 35 * kDeg / gear.max_rate_rad_s;
+  for (const auto& rec : r.records) {
+    if (rec.time_s > 1.0 + travel_time + 1.5) {
+      EXPECT_NEAR(rec.state(kRudder), 35 * kDeg, 0.002);
+    }
+    if (rec.time_s < 1.0 + 0.5 * travel_time) {
+      EXPECT_LT(rec.state(kRudder), 20 * kDeg);
+    }
+  }
+}
+
+TEST(RightHandSide, JetDerivativesMatchCentralDifferences) {
+  // The inverse and calibration rely on these: d(dx/dt)/dx and d(dx/dt)/d(k_s) through every
+  // force model, including the body-exact clipping.
+  const SimulationModel model = build_simulation_model(load_ship(test::project_path("data/ships/wigley.json")));
+  StateVector<double> x = rest_state(model, 5.0, 0.2);
+  x(kV) = 0.3, x(kR) = -0.01, x(kRoll) += 0.05, x(kZ) += 0.1, x(kP) = 0.01, x(kRudder) = 10 * kDeg;
+  using J = ceres::Jet<double, kStateSize + 1>;
+  StateVector<J> xj;
+  for (int i = 0; i < kStateSize; ++i) xj(i) = J(x(i), i);
+  ModelParameters<J> pj;
+  pj.slipstream_factor = J(model.parameters.slipstream_factor, kStateSize);
+  Commands<J> cj;
+  cj.rudder_order_rad = J(5 * kDeg);
+  RhsWorkspace<J> wsj;
+  const StateVector<J> fj = state_derivative(model, pj, xj, cj, wsj);
+  RhsWorkspace<double> ws;
+  Commands<double> c;
+  c.rudder_order_rad = 5 * kDeg;
+  auto f = [&](const StateVector<double>& s, double ks) {
+    ModelParameters<double> p = model.parameters;
+    p.slipstream_factor = ks;
+    return state_derivative(model, p, s, c, ws);
+  };
+  for (int k = 0; k <= kStateSize; ++k) {
+    const double h = k < kStateSize ? 1e-6 * std::max(1.0, std::abs(x(k))) : 1e-6;
+    StateVector<double> xp = x, xm = x;
+    double kp = model.parameters.slipstream_factor, km = kp;
+    if (k < kStateSize) {
+      xp(k) += h, xm(k) -= h;
+    } else {
+      kp += h, km -= h;
+    }
+    const StateVector<double> fd = (f(xp, kp) - f(xm, km)) / (2 * h);
+    for (int i = 0; i < kStateSize; ++i) {
+      const double scale = std::max(1.0, std::abs(fd(i)));
+      EXPECT_NEAR(fj(i).v[k], fd(i), 2e-4 * scale) << "d f" << i << " / d x" << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dissel
