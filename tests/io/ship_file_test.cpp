@@ -341,8 +341,10 @@ TEST(ShipFile, BuildsTheOffsetsHull) {
 }
 
 TEST(ShipFile, BuildsAnStlHull) {
+  const std::string stl = std::string(DISSEL_SHARED_DATA_DIR) + "/hulls/dtmb5415.stl";
+  if (!std::filesystem::exists(stl)) GTEST_SKIP() << "reference hull not found at " << stl;
   Json j = full_ship();
-  j["hull"] = {{"stl", std::string(DISSEL_SHARED_DATA_DIR) + "/hulls/dtmb5415.stl"}};
+  j["hull"] = {{"stl", stl}};
   const Ship s = parse(j, true);
   EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kStl);
   EXPECT_EQ(s.hull.triangles.size(), 3436u);
