@@ -28,3 +28,9 @@ if(DISSEL_BUILD_BENCHMARKS)
     target_link_libraries(${name} PRIVATE dissel::dissel dissel_test_support benchmark::benchmark)
   endforeach()
 endif()
+
+# The CLI test runs the built program, so it needs its path and must be built after it.
+if(TARGET cli_test)
+  target_compile_definitions(cli_test PRIVATE DISSEL_CLI_PATH="$<TARGET_FILE:dissel_cli>")
+  add_dependencies(cli_test dissel_cli)
+endif()

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,14 @@ namespace dissel::cli {
 using Action = std::function<int()>;
 
 void register_hydrostatics_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+void register_simulate_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+
+// A run that could not finish (it diverged): the message holds the time and the state.
+struct SimulationFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // "0:5:60" (start:step:stop, inclusive) or "0,10,30" → values in degrees.
 std::vector<double> parse_angle_list(const std::string& spec, const std::string& option_name);

@@ -1,6 +1,7 @@
 // dissel: the command-line program. One handler here turns every kind of failure into a
 // message on stderr and a non-zero exit code: 2 for bad input (the message names the file,
-// the field or line, what was expected and what was found), 1 for anything else.
+// the field or line, what was expected and what was found), 3 for a solver that did not
+// converge, 4 for a simulation that diverged (with the time and state), 1 for anything else.
 #include <cstdio>
 #include <iostream>
 
@@ -13,6 +14,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("dissel 0.1.0"));
   std::vector<std::pair<CLI::App*, dissel::cli::Action>> actions;
   dissel::cli::register_hydrostatics_commands(app, actions);
+  dissel::cli::register_manoeuvre_commands(app, actions);
+  dissel::cli::register_captive_commands(app, actions);
+  dissel::cli::register_simulate_commands(app, actions);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,6 +25,9 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();
+  } catch (const dissel::cli::SimulationFailed& e) {
+    std::cerr << "dissel: " << e.what() << "\n";
+    return 4;
   } catch (const dissel::InputError& e) {
     std::cerr << "dissel: error: " << e.what() << "\n";
     return 2;

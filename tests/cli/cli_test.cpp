@@ -1,0 +1,324 @@
+// End-to-end tests of the dissel program: each runs the built binary in a fresh temporary
+// folder and checks what a user sees: the exit code, the JSON on stdout, the message on
+// stderr, and the files left behind (only finished ones, never a partial or temporary file).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/test_util.h"
+
+namespace dissel::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << p;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("dissel_cli_test_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Runs `dissel ARGS` in the temporary folder; stdout and stderr are captured apart.
+  Result dissel(const std::string& args) const {
+    const fs::path err_file = dir_ / "stderr.txt";
+    const std::string command = "cd " + quoted(dir_.string()) + " && " + quoted(DISSEL_CLI_PATH) +
+                                " " + args + " 2>" + quoted(err_file.string());
+    Result r;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return r;
+    std::array<char, 4096> buffer{};
+    std::size_t n = 0;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+      r.out.append(buffer.data(), n);
+    const int status = ::pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = read_text(err_file);
+    fs::remove(err_file);
+    return r;
+  }
+
+  static Json json_of(const Result& r) {
+    try {
+      return Json::parse(r.out);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "stdout is not JSON (" << e.what() << "):\n"
+                    << r.out << "\nstderr:\n"
+                    << r.err;
+      return Json();
+    }
+  }
+
+  fs::path dir_;
+};
+
+std::string ship(const std::string& name) { return quoted(project_path("data/ships/" + name)); }
+
+// A case file on the Wigley hull; `rest` continues the top-level object after "ship".
+std::string wigley_case(const std::string& rest) {
+  return R"({"ship": )" + Json(project_path("data/ships/wigley.json")).dump() + rest;
+}
+
+std::vector<std::string> entries(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder))
+    names.push_back(e.path().filename().string());
+  return names;
+}
+
+// --- hydrostatics and the quick start
+
+TEST_F(CliTest, WigleyVolumeIsFourNinthsLbtAtItsDraft) {
+  const Result r = dissel("hydrostatics " + ship("wigley.json") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json out = json_of(r);
+  const Json hull =
+      Json::parse(read_text(project_path("data/ships/wigley.json")))["hull"]["wigley"];
+  const double draft = out["draft_m"].get<double>();
+  EXPECT_DOUBLE_EQ(draft, hull["draft_m"].get<double>());  // the default draft is the ship's
+  const double exact =
+      4.0 / 9.0 * hull["length_m"].get<double>() * hull["beam_m"].get<double>() * draft;
+  const double volume = out["volume_m3"].get<double>();
+  EXPECT_NEAR(volume, exact, 0.003 * exact)
+      << "volume " << volume << " m3, (4/9) L B T = " << exact;
+}
+
+TEST_F(CliTest, EquilibriumOf5514Converges) {
+  const Result r = dissel("equilibrium " + ship("5514.json") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(json_of(r)["converged"].get<bool>());
+}
+
+TEST_F(CliTest, GzCurveHasOnePointPerAngle) {
+  const Result r = dissel("gz " + ship("5514.json") + " --angles-deg 0:10:30 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json points = json_of(r)["points"];
+  ASSERT_EQ(points.size(), 4u);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    EXPECT_NEAR(points[i]["heel_deg"].get<double>(), 10.0 * double(i), 1e-9);
+}
+
+// The main job of README's quick start (scripts/run.sh), command for command.
+TEST_F(CliTest, QuickStartMainJobRuns) {
+  const Result eq = dissel("equilibrium " + ship("5514.json"));
+  EXPECT_EQ(eq.exit_code, 0) << eq.err;
+  EXPECT_NE(eq.out.find("Equilibrium of"), std::string::npos) << eq.out;
+  const Result gz = dissel("gz " + ship("5514.json") + " --angles-deg 0:10:60");
+  EXPECT_EQ(gz.exit_code, 0) << gz.err;
+  EXPECT_NE(gz.out.find("GZ curve of"), std::string::npos) << gz.out;
+}
+
+// --- bad input: exit 2, and the message names the place
+
+TEST_F(CliTest, ShipFileWithUnknownKeyNamesItsJsonPath) {
+  Json s = Json::parse(read_text(project_path("data/ships/wigley.json")));
+  s["particulars"]["colour_rgb"] = 1;
+  write_text(dir_ / "ship.json", s.dump(2));
+  const Result r = dissel("hydrostatics ship.json --json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("/particulars/colour_rgb"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(CliTest, RudderCsvWithNonIncreasingTimeNamesTheLine) {
+  write_text(dir_ / "rudder.csv", "# orders\ntime_s,rudder_deg\n0,0\n10,5\n10,6\n");
+  const Result r = dissel("simulate " + ship("wigley.json") +
+                          " --speed-kn 10 --rudder-csv rudder.csv --out out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("line 5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("time_s"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "timeseries.csv"));
+}
+
+TEST_F(CliTest, CaseFileWithUnknownKeyNamesItsJsonPath) {
+  write_text(dir_ / "case.json", wigley_case(R"(, "initial": {"speed_kn": 10},
+      "rudder": {"turning": {"angle_deg": 20, "execute_s": 5, "rate_deg_s": 2}},
+      "duration_s": 60})"));
+  const Result r = dissel("simulate case.json --out out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("/rudder/turning/rate_deg_s"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, CaseFileRejectsFlagsItSetsItself) {
+  write_text(dir_ / "case.json", wigley_case(R"(, "initial": {"speed_kn": 10},
+      "rudder": {"turning": {"angle_deg": 20, "execute_s": 5}}, "duration_s": 60})"));
+  const Result r = dissel("simulate case.json --out out --speed-kn 12");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--speed-kn"), std::string::npos) << r.err;
+}
+
+// --- simulate
+
+// RK4 with a 20 s step on a hull whose heave period is about 4 s is unstable from the first
+// step: the run must stop with the time and state, exit 4 and leave the folder untouched.
+TEST_F(CliTest, DivergingSimulationExits4AndLeavesNoFile) {
+  write_text(dir_ / "case.json", wigley_case(R"(, "initial": {"speed_kn": 10},
+      "rudder": {"turning": {"angle_deg": 20, "execute_s": 0}}, "duration_s": 400,
+      "integrator": {"method": "rk4", "time_step_s": 20}, "output_interval_s": 20})"));
+  fs::create_directories(dir_ / "out");
+  const Result r = dissel("simulate case.json --out out --json");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("t = "), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(dir_ / "out").empty())
+      << "left in the output folder: " << entries(dir_ / "out").front();
+}
+
+TEST_F(CliTest, SimulateWithRudderCsvWritesAFiniteTimeSeries) {
+  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n5,0\n10,20\n30,20\n");
+  const Result r =
+      dissel("simulate " + ship("wigley.json") +
+             " --speed-m-s 5 --rudder-csv rudder.csv --output-interval-s 1 --out out --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_of(r)["samples"].get<int>(), 31);  // 0..30 s every 1 s: the CSV's last time
+  EXPECT_EQ(entries(dir_ / "out"), std::vector<std::string>{"timeseries.csv"});
+  std::istringstream csv(read_text(dir_ / "out" / "timeseries.csv"));
+  std::string line, header;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = line;
+      continue;
+    }
+    ++rows;
+    std::string lower = line;
+    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    EXPECT_EQ(lower.find("nan"), std::string::npos) << line;
+    EXPECT_EQ(lower.find("inf"), std::string::npos) << line;
+  }
+  const std::string required =
+      "time_s,x_m,y_m,heading_deg,drift_deg,roll_deg,pitch_deg,heave_m,u_m_s,v_m_s,r_deg_s,rudder_"
+      "deg";
+  EXPECT_EQ(header.substr(0, required.size()), required) << header;
+  EXPECT_EQ(rows, 31);
+}
+
+TEST_F(CliTest, ExampleCaseFilesRun) {
+  for (const char* name : {"5514-turning-35.json", "kvlcc2-zigzag-10.json"}) {
+    SCOPED_TRACE(name);
+    const Result r = dissel("simulate " + quoted(project_path(std::string("data/cases/") + name)) +
+                            " --out " + name + "-out --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_GT(json_of(r)["samples"].get<int>(), 100);
+    EXPECT_TRUE(fs::exists(dir_ / (std::string(name) + "-out") / "timeseries.csv"));
+  }
+}
+
+// --- captive
+
+TEST_F(CliTest, Captive5514DataGivesSevenFiniteRuns) {
+  const std::string cases = shared_data_path("5514_captive.csv");
+  DISSEL_REQUIRE_FILE(cases);
+  // Runs 1100 and 1153 set the rudder to 39.7 and 39.8 deg, beyond the ship file's 35 deg stop.
+  const Result r = dissel("captive " + ship("5514.json") + " --cases " + quoted(cases) +
+                          " --max-rudder-deg 40 --json --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json runs = json_of(r)["runs"];
+  ASSERT_EQ(runs.size(), 7u);
+  EXPECT_EQ(runs[0]["run"], "1022");
+  EXPECT_EQ(runs[6]["run"], "1279");
+  for (const Json& run : runs) {
+    for (const char* key : {"surge_kN", "sway_kN", "yaw_kNm", "roll_kNm", "propeller_rps",
+                            "surge_measured_kN", "roll_measured_kNm", "sway_error_pct"}) {
+      ASSERT_TRUE(run.contains(key) && run[key].is_number()) << key << " in " << run.dump();
+      EXPECT_TRUE(std::isfinite(run[key].get<double>())) << key << " in " << run.dump();
+    }
+  }
+  EXPECT_DOUBLE_EQ(runs[3]["sway_measured_kN"].get<double>(), 983.0);  // run 1030
+  const std::string written = read_text(dir_ / "out" / "captive.csv");
+  EXPECT_NE(
+      written.find("run,beta_deg,delta_deg,heel_deg,speed_kn,surge_kN,sway_kN,yaw_kNm,roll_kNm"),
+      std::string::npos);
+  EXPECT_NE(written.find("sway_error_pct"), std::string::npos);
+}
+
+TEST_F(CliTest, CaptiveRudderBeyondItsStopNamesTheCell) {
+  write_text(dir_ / "cases.csv",
+             "run,beta_deg,delta_deg,heel_deg,speed_kn\n1,0,10,0,10\n2,0,39.7,0,10\n");
+  const Result r = dissel("captive " + ship("wigley.json") + " --cases cases.csv --out out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("line 3, column delta_deg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(CliTest, CaptiveBadCellsAndColumnsAreNamed) {
+  struct Case {
+    std::string csv, expected;
+  };
+  const std::vector<Case> bad = {
+      {"run,beta_deg,delta_deg,heel_deg\n1,0,0,0\n", "speed_kn"},
+      {"run,beta_deg,delta_deg,heel_deg,speed_kn\n1,four,0,0,10\n", "line 2, column beta_deg"},
+      {"run,beta_deg,delta_deg,heel_deg,speed_kn\n1,0,0,0,0\n", "line 2, column speed_kn"},
+      {"run,beta_deg,delta_deg,heel_deg,speed_kn\n1,90,0,0,10\n", "line 2, column beta_deg"},
+      {"run,beta_deg,delta_deg,heel_deg,speed_kn\n1,0,0,-60,10\n", "line 2, column heel_deg"},
+  };
+  for (const Case& c : bad) {
+    write_text(dir_ / "cases.csv", c.csv);
+    const Result r = dissel("captive " + ship("wigley.json") + " --cases cases.csv");
+    EXPECT_EQ(r.exit_code, 2) << c.csv << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.csv << r.err;
+  }
+}
+
+// The file's signs (docs/captive.md): beta positive is the ship moving to starboard, so the
+// flow meets the hull and rudder from starboard and pushes them to port (sway > 0); that
+// side force acts below the centre of gravity, heeling the ship port side up, which the file
+// writes as a negative roll moment. A positive rudder pushes the stern to port: sway > 0,
+// yaw < 0 (bow to starboard).
+TEST_F(CliTest, CaptiveSignsFollowTheDataFile) {
+  write_text(dir_ / "cases.csv",
+             "run,beta_deg,delta_deg,heel_deg,speed_kn\ndrift,8,0,0,12\nrudder,0,20,0,12\n");
+  const Result r = dissel("captive " + ship("wigley.json") + " --cases cases.csv --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json runs = json_of(r)["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_GT(runs[0]["sway_kN"].get<double>(), 0.0) << runs[0].dump();
+  EXPECT_LT(runs[0]["roll_kNm"].get<double>(), 0.0) << runs[0].dump();
+  EXPECT_GT(runs[1]["sway_kN"].get<double>(), 0.0) << runs[1].dump();
+  EXPECT_LT(runs[1]["yaw_kNm"].get<double>(), 0.0) << runs[1].dump();
+  EXPECT_FALSE(runs[0].contains("sway_error_pct"));  // no measured columns, no comparison
+}
+
+}  // namespace
+}  // namespace dissel::test

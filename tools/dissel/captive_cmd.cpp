@@ -1,0 +1,346 @@
+// dissel captive: the steady hydrodynamic forces of towed (captive) conditions read from a
+// CSV of test conditions, given in the units and signs of the 5514 captive data and compared
+// with the measured values when the file holds them. The sign conversion happens here, at
+// the file boundary, and nowhere else (docs/captive.md gives the evidence for each sign).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "commands.h"
+#include "dissel/core/error.h"
+#include "dissel/io/atomic_file.h"
+#include "dissel/io/csv.h"
+#include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+#include "manoeuvre_common.h"
+
+namespace dissel::cli {
+namespace {
+
+// The four components the captive data give, in the order of the file's columns.
+struct Component {
+  const char* name;      // in the text table
+  const char* column;    // computed value, and the measured value in the input file
+  const char* measured;  // measured value in the output
+  const char* error;     // E% in the output
+};
+constexpr std::array<Component, 4> kComponents = {{
+    {"surge", "surge_kN", "surge_measured_kN", "surge_error_pct"},
+    {"sway", "sway_kN", "sway_measured_kN", "sway_error_pct"},
+    {"yaw", "yaw_kNm", "yaw_measured_kNm", "yaw_error_pct"},
+    {"roll", "roll_kNm", "roll_measured_kNm", "roll_error_pct"},
+}};
+using Components = std::array<double, kComponents.size()>;
+using MaybeComponents = std::array<std::optional<double>, kComponents.size()>;
+
+// One row of the cases file, in the file's units and signs.
+struct CaptiveCase {
+  std::string run;
+  int line = 0;
+  double beta_deg = 0, delta_deg = 0, heel_deg = 0, speed_kn = 0;
+  MaybeComponents measured;  // empty where the file has no such column or an empty cell
+};
+
+struct CaptiveRun {
+  CaptiveCase input;
+  Components computed{};  // file units and signs
+  double propeller_rps = 0;
+};
+
+struct CaptiveOptions {
+  std::string ship_path, cases_path, out_dir;
+  std::optional<double> propeller_rps, max_rudder_deg;
+  bool no_propeller = false, json = false;
+};
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The rudder angle the cases may ask for: the tightest stop of the ship's rudders (they all
+// take the same prescribed angle), unless the command line widens it.
+double rudder_limit_deg(const Ship& ship, const CaptiveOptions& o) {
+  if (o.max_rudder_deg) {
+    if (!(*o.max_rudder_deg > 0.0 && *o.max_rudder_deg < 90.0))
+      throw InputError("command line", "--max-rudder-deg", "an angle in (0, 90) deg",
+                       number_text(*o.max_rudder_deg));
+    return *o.max_rudder_deg;
+  }
+  double limit = 0.0;  // no rudder: only delta = 0 means anything
+  for (std::size_t i = 0; i < ship.rudders.size(); ++i)
+    limit = i == 0 ? ship.rudders[i].max_angle_rad : std::min(limit, ship.rudders[i].max_angle_rad);
+  return limit / kDeg;
+}
+
+std::vector<CaptiveCase> read_cases(const std::string& path, double rudder_limit_deg) {
+  const CsvTable table = read_csv(path);
+  const int run_col = table.column("run");
+  const int beta_col = table.column("beta_deg");
+  const int delta_col = table.column("delta_deg");
+  const int heel_col = table.column("heel_deg");
+  const int speed_col = table.column("speed_kn");
+  std::array<std::optional<int>, kComponents.size()> measured_col;
+  for (std::size_t k = 0; k < kComponents.size(); ++k)
+    if (table.has_column(kComponents[k].column))
+      measured_col[k] = table.column(kComponents[k].column);
+  if (table.rows.empty()) throw InputError(path, "", "at least one captive run", "no rows");
+
+  std::vector<CaptiveCase> cases;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const CsvTable::Row& row = table.rows[i];
+    const std::string where = "line " + std::to_string(row.line) + ", column ";
+    auto fail = [&](int col, const std::string& expected, double found) {
+      throw InputError(path, where + table.columns[std::size_t(col)], expected, number_text(found));
+    };
+    CaptiveCase c;
+    c.line = row.line;
+    c.run = row.cells[std::size_t(run_col)];
+    if (c.run.empty()) throw InputError(path, where + "run", "a run name", "an empty cell");
+    c.beta_deg = table.number(i, beta_col);
+    c.delta_deg = table.number(i, delta_col);
+    c.heel_deg = table.number(i, heel_col);
+    c.speed_kn = table.number(i, speed_col);
+    if (!(c.speed_kn > 0.0)) fail(speed_col, "a positive towing speed in kn", c.speed_kn);
+    // Beyond 90 deg the ship goes astern: the hull and rudder models are not meant for it.
+    if (!(std::abs(c.beta_deg) < 90.0))
+      fail(beta_col, "a drift angle with |beta| < 90 deg", c.beta_deg);
+    if (!(std::abs(c.delta_deg) <= rudder_limit_deg + 1e-9))
+      fail(delta_col,
+           "a rudder angle with |delta| <= " + number_text(rudder_limit_deg) +
+               " deg (the rudder's stop; --max-rudder-deg tests beyond it)",
+           c.delta_deg);
+    // The heel is set by the rig; 60 deg is past deck-edge immersion of any ship we model.
+    if (!(std::abs(c.heel_deg) < 60.0)) fail(heel_col, "a heel with |heel| < 60 deg", c.heel_deg);
+    for (std::size_t k = 0; k < kComponents.size(); ++k)
+      if (measured_col[k]) c.measured[k] = table.optional_number(i, *measured_col[k]);
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+// The file's signs (docs/captive.md): its beta is positive with the ship moving to
+// starboard through the water, dissel's beta = atan2(v, u) is positive moving to port. The
+// rudder and heel have dissel's signs (the heel is an assumption: no row can tell it).
+CaptiveCondition to_dissel(const CaptiveCase& c, const CaptiveOptions& o) {
+  CaptiveCondition condition;
+  condition.drift_rad = -c.beta_deg * kDeg;
+  condition.rudder_rad = c.delta_deg * kDeg;
+  condition.heel_rad = c.heel_deg * kDeg;
+  condition.speed_m_s = c.speed_kn * kKnot;
+  if (o.no_propeller) {
+    condition.propeller_rps = 0.0;
+  } else if (o.propeller_rps) {
+    condition.propeller_rps = *o.propeller_rps;
+  }
+  return condition;
+}
+
+// Surge, sway and yaw have dissel's signs; the file's roll moment is -M_x (positive heels
+// the ship port side down), the hydrodynamic part only.
+Components to_file(const Wrench<double>& w) {
+  return {w.force.x() / 1e3, w.force.y() / 1e3, w.moment.z() / 1e3, -w.moment.x() / 1e3};
+}
+
+// E% = (D - S) / D x 100 with D the measurement: undefined for a zero measurement.
+std::optional<double> error_pct(const std::optional<double>& measured, double computed) {
+  if (!measured || *measured == 0.0) return std::nullopt;
+  return (*measured - computed) / *measured * 100.0;
+}
+
+bool has_measurements(const std::vector<CaptiveRun>& runs, std::size_t k) {
+  return std::any_of(runs.begin(), runs.end(),
+                     [k](const CaptiveRun& r) { return r.input.measured[k].has_value(); });
+}
+
+std::string propeller_description(const Ship& ship, const CaptiveOptions& o) {
+  if (ship.propellers.empty()) return "no propeller on this ship";
+  if (o.no_propeller) return "propeller stopped (0 rps)";
+  if (o.propeller_rps) return "propeller at " + number_text(*o.propeller_rps) + " rps";
+  return "propeller at self-propulsion for each speed";
+}
+
+nlohmann::json to_json(const Ship& ship, const CaptiveOptions& o,
+                       const std::vector<CaptiveRun>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const CaptiveRun& r : runs) {
+    nlohmann::json j = {{"run", r.input.run},
+                        {"beta_deg", r.input.beta_deg},
+                        {"delta_deg", r.input.delta_deg},
+                        {"heel_deg", r.input.heel_deg},
+                        {"speed_kn", r.input.speed_kn},
+                        {"propeller_rps", r.propeller_rps}};
+    for (std::size_t k = 0; k < kComponents.size(); ++k) {
+      j[kComponents[k].column] = r.computed[k];
+      if (!has_measurements(runs, k)) continue;
+      const auto& d = r.input.measured[k];
+      j[kComponents[k].measured] = d ? nlohmann::json(*d) : nlohmann::json(nullptr);
+      const auto e = error_pct(d, r.computed[k]);
+      j[kComponents[k].error] = e ? nlohmann::json(*e) : nlohmann::json(nullptr);
+    }
+    list.push_back(std::move(j));
+  }
+  return {{"ship", ship.name},
+          {"ship_file", o.ship_path},
+          {"cases_file", o.cases_path},
+          {"propeller", propeller_description(ship, o)},
+          {"conventions",
+           "signs of the 5514 captive data, docs/captive.md: beta positive moving to "
+           "starboard, roll = -M_x hydrodynamic only; error_pct = (measured - "
+           "computed) / measured * 100"},
+          {"runs", std::move(list)}};
+}
+
+std::string to_csv(const Ship& ship, const CaptiveOptions& o, const std::vector<CaptiveRun>& runs) {
+  std::ostringstream out;
+  out << "# dissel captive forces: ship " << ship.name << " (" << o.ship_path << "), cases "
+      << o.cases_path << "\n"
+      << "# Units: beta, delta, heel in deg; speed in kn; surge and sway in kN; yaw and roll in "
+         "kN*m;"
+         " propeller in 1/s; errors in percent.\n"
+      << "# Signs of the 5514 captive data (docs/captive.md): beta positive = the ship moves to"
+         " starboard through the water (dissel's beta = -beta_deg); delta positive turns to"
+         " starboard; heel positive starboard down; surge forward, sway to port, yaw bow to port;"
+         " roll = -M_x (positive heels port down), hydrodynamic only, no hydrostatic restoring.\n"
+      << "# " << propeller_description(ship, o) << ".\n"
+      << "# error_pct = (measured - computed) / measured * 100; empty where there is no"
+         " measurement or it is zero.\n";
+  out << "run,beta_deg,delta_deg,heel_deg,speed_kn";
+  for (const auto& c : kComponents) out << "," << c.column;
+  out << ",propeller_rps";
+  std::vector<std::size_t> measured;
+  for (std::size_t k = 0; k < kComponents.size(); ++k)
+    if (has_measurements(runs, k)) measured.push_back(k);
+  for (std::size_t k : measured) out << "," << kComponents[k].measured;
+  for (std::size_t k : measured) out << "," << kComponents[k].error;
+  out << "\n";
+  auto cell = [](const std::optional<double>& v) { return v ? csv_number(*v) : std::string(); };
+  for (const CaptiveRun& r : runs) {
+    // A run name with a comma or quote is quoted back as the CSV reader expects it.
+    std::string name = r.input.run;
+    if (name.find_first_of(",\"") != std::string::npos) {
+      std::string q = "\"";
+      for (char ch : name) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      name = q + "\"";
+    }
+    out << name << "," << csv_number(r.input.beta_deg) << "," << csv_number(r.input.delta_deg)
+        << "," << csv_number(r.input.heel_deg) << "," << csv_number(r.input.speed_kn);
+    for (double v : r.computed) out << "," << csv_number(v);
+    out << "," << csv_number(r.propeller_rps);
+    for (std::size_t k : measured) out << "," << cell(r.input.measured[k]);
+    for (std::size_t k : measured)
+      out << "," << cell(error_pct(r.input.measured[k], r.computed[k]));
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string fixed(const std::optional<double>& v, int digits) {
+  if (!v) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits)
+    << (std::abs(*v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : *v);
+  return s.str();
+}
+
+void print_table(const Ship& ship, const CaptiveOptions& o, const std::vector<CaptiveRun>& runs) {
+  std::cout
+      << "Captive forces of " << ship.name << ", cases " << o.cases_path << ", "
+      << propeller_description(ship, o) << ".\n"
+      << "Signs of the 5514 captive data (docs/captive.md): beta + moving to starboard, sway +"
+         " to port, yaw + bow to port, roll = -M_x (hydrodynamic only).\n";
+  bool any_measured = false;
+  for (std::size_t k = 0; k < kComponents.size(); ++k)
+    any_measured = any_measured || has_measurements(runs, k);
+  const int w = 12;
+  std::cout << std::left << std::setw(10) << "run" << std::right << std::setw(9) << "beta_deg"
+            << std::setw(10) << "delta_deg" << std::setw(9) << "heel_deg" << std::setw(9)
+            << "speed_kn";
+  for (const auto& c : kComponents) std::cout << std::setw(w) << c.column;
+  std::cout << std::setw(9) << "prop_rps"
+            << "\n";
+  for (const CaptiveRun& r : runs) {
+    std::cout << std::left << std::setw(10) << r.input.run << std::right << std::setw(9)
+              << fixed(r.input.beta_deg, 1) << std::setw(10) << fixed(r.input.delta_deg, 1)
+              << std::setw(9) << fixed(r.input.heel_deg, 1) << std::setw(9)
+              << fixed(r.input.speed_kn, 2);
+    for (double v : r.computed) std::cout << std::setw(w) << fixed(v, 1);
+    std::cout << std::setw(9) << fixed(r.propeller_rps, 3) << "\n";
+    if (!any_measured) continue;
+    std::cout << std::left << std::setw(47) << "  measured" << std::right;
+    for (const auto& d : r.input.measured) std::cout << std::setw(w) << fixed(d, 1);
+    std::cout << "\n" << std::left << std::setw(47) << "  E% = (D - S)/D x 100" << std::right;
+    for (std::size_t k = 0; k < kComponents.size(); ++k)
+      std::cout << std::setw(w) << fixed(error_pct(r.input.measured[k], r.computed[k]), 2);
+    std::cout << "\n";
+  }
+  if (any_measured && !ship.propellers.empty() && !o.propeller_rps && !o.no_propeller)
+    std::cout
+        << "Surge E% compares with a propeller rate the data do not give (docs/captive.md).\n";
+}
+
+}  // namespace
+
+void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions) {
+  auto* sub =
+      app.add_subcommand("captive", "Steady captive (towed) forces for a table of conditions");
+  auto o = std::make_shared<CaptiveOptions>();
+  sub->add_option("SHIP", o->ship_path, "Ship file (JSON)")->required();
+  sub->add_option("--cases", o->cases_path,
+                  "CSV of conditions: run,beta_deg,delta_deg,heel_deg,speed_kn [, measured "
+                  "surge_kN,sway_kN,yaw_kNm,roll_kNm]")
+      ->required();
+  auto* rps = sub->add_option(
+      "--propeller-rps", o->propeller_rps,
+      "Propeller rate [1/s] for every run (default: self-propulsion at each speed)");
+  auto* none = sub->add_flag("--no-propeller", o->no_propeller, "Propeller stopped (0 rps)");
+  rps->excludes(none);
+  none->excludes(rps);
+  sub->add_option("--max-rudder-deg", o->max_rudder_deg,
+                  "Largest |delta| accepted [deg] (default: the ship's rudder stop)");
+  sub->add_option("--out", o->out_dir, "Folder for captive.csv");
+  sub->add_flag("--json", o->json, "Machine-readable output");
+  actions.emplace_back(sub, [o]() {
+    if (o->propeller_rps && !(*o->propeller_rps >= 0.0 && std::isfinite(*o->propeller_rps)))
+      throw InputError("command line", "--propeller-rps", "a finite rate >= 0 in 1/s",
+                       number_text(*o->propeller_rps));
+    const Ship ship = load_ship(o->ship_path);
+    const std::vector<CaptiveCase> cases = read_cases(o->cases_path, rudder_limit_deg(ship, *o));
+    const SimulationModel model = build_simulation_model(ship);
+    std::vector<CaptiveRun> runs;
+    for (const CaptiveCase& c : cases) {
+      const CaptiveForces f = captive_forces(model, model.parameters, to_dissel(c, *o));
+      CaptiveRun r{c, to_file(f.hydrodynamic), f.propeller_rps};
+      for (double v : r.computed)
+        if (!std::isfinite(v))
+          throw std::runtime_error("non-finite captive force for run " + c.run + " (line " +
+                                   std::to_string(c.line) + ")");
+      runs.push_back(std::move(r));
+    }
+    if (!o->out_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o->out_dir, ec);
+      if (ec) throw InputError(o->out_dir, "", "a folder that can be created", ec.message());
+      write_file_atomic(o->out_dir + "/captive.csv", to_csv(ship, *o, runs));
+    }
+    if (o->json) {
+      std::cout << to_json(ship, *o, runs).dump(2) << "\n";
+    } else {
+      print_table(ship, *o, runs);
+    }
+    return 0;
+  });
+}
+
+}  // namespace dissel::cli

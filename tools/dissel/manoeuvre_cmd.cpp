@@ -1,0 +1,128 @@
+// dissel turning | zigzag: the forward model on the standard manoeuvres.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "commands.h"
+#include "manoeuvre_common.h"
+#include "dissel/core/error.h"
+#include "dissel/io/atomic_file.h"
+#include "dissel/io/csv.h"
+#include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+
+namespace dissel::cli {
+namespace {
+
+nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
+  return v ? nlohmann::json(*v * scale) : nlohmann::json(nullptr);
+}
+
+std::string show(const std::optional<double>& v, double scale, int digits, const std::string& unit) {
+  if (!v) return "not reached";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << *v * scale << " " << unit;
+  return s.str();
+}
+
+}  // namespace
+
+void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions) {
+  // --- turning
+  {
+    auto* sub = app.add_subcommand("turning", "Turning circle: advance, transfer, tactical and steady diameter");
+    auto o = std::make_shared<CommonOptions>();
+    auto rudder_deg = std::make_shared<double>(35.0);
+    add_common(sub, *o, true);
+    sub->add_option("--rudder-deg", *rudder_deg, "Rudder angle [deg], positive turns to starboard")->required();
+    actions.emplace_back(sub, [=]() {
+      const Ship ship = load_ship(o->ship_path);
+      const SimulationModel model = build_simulation_model(ship);
+      const ManoeuvreSetup setup = setup_from(*o, 600.0);
+      const ManoeuvreRun run = run_turning(model, model.parameters, setup, *rudder_deg * kDeg);
+      require_completed(run);
+      const TurningMeasures m = turning_measures(track_samples(run.result), run.execute_time_s, o->ship_path);
+      write_outputs(*o, model, run);
+      const double lpp = ship.particulars.length_pp_m;
+      if (o->json) {
+        nlohmann::json j = {
+            {"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"approach_speed_m_s", setup.approach_speed_m_s},
+            {"propeller_rps", run.propeller_rps}, {"propeller_rps_solved", run.propeller_rps_solved},
+            {"advance_m", opt(m.advance_m)}, {"transfer_m", opt(m.transfer_m)},
+            {"tactical_diameter_m", opt(m.tactical_diameter_m)},
+            {"steady_turning_diameter_m", opt(m.steady_diameter_m)},
+            {"advance_lpp", opt(m.advance_m, 1.0 / lpp)}, {"tactical_diameter_lpp", opt(m.tactical_diameter_m, 1.0 / lpp)},
+            {"steady_turning_diameter_lpp", opt(m.steady_diameter_m, 1.0 / lpp)},
+            {"speed_loss_ratio", opt(m.speed_loss_ratio)}, {"steady_speed_ratio", opt(m.steady_speed_ratio)},
+            {"steady_heel_deg", opt(m.steady_heel_rad, 1.0 / kDeg)},
+            {"steady_drift_deg", opt(m.steady_drift_rad, 1.0 / kDeg)},
+            {"steady_yaw_rate_deg_s", opt(m.steady_yaw_rate_rad_s, 1.0 / kDeg)},
+            {"time_to_90_s", opt(m.time_to_90_s)}, {"time_to_180_s", opt(m.time_to_180_s)},
+            {"warnings", m.warnings}};
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << "Turning circle of " << ship.name << ", rudder " << *rudder_deg << " deg at "
+                  << setup.approach_speed_m_s << " m/s, propeller " << std::setprecision(4) << run.propeller_rps
+                  << " rps" << (run.propeller_rps_solved ? " (self-propulsion)" : "") << "\n";
+        const std::vector<std::pair<std::string, std::string>> rows = {
+            {"advance", show(m.advance_m, 1, 1, "m") + " = " + show(m.advance_m, 1 / lpp, 2, "Lpp")},
+            {"transfer", show(m.transfer_m, 1, 1, "m")},
+            {"tactical diameter", show(m.tactical_diameter_m, 1, 1, "m") + " = " + show(m.tactical_diameter_m, 1 / lpp, 2, "Lpp")},
+            {"steady turning diameter", show(m.steady_diameter_m, 1, 1, "m") + " = " + show(m.steady_diameter_m, 1 / lpp, 2, "Lpp")},
+            {"speed loss (1 - V/V0)", show(m.speed_loss_ratio, 1, 3, "")},
+            {"steady heel (outward +)", show(m.steady_heel_rad, 1 / kDeg, 2, "deg")},
+            {"steady drift", show(m.steady_drift_rad, 1 / kDeg, 2, "deg")},
+            {"steady yaw rate", show(m.steady_yaw_rate_rad_s, 1 / kDeg, 3, "deg/s")}};
+        for (const auto& [k, v] : rows) std::cout << "  " << std::left << std::setw(26) << k << v << "\n";
+        for (const auto& w : m.warnings) std::cout << "  warning: " << w << "\n";
+      }
+      return 0;
+    });
+  }
+  // --- zigzag
+  {
+    auto* sub = app.add_subcommand("zigzag", "Zigzag manoeuvre: overshoot angles");
+    auto o = std::make_shared<CommonOptions>();
+    auto rudder_deg = std::make_shared<double>(10.0);
+    auto heading_deg = std::make_shared<double>(10.0);
+    add_common(sub, *o, true);
+    sub->add_option("--rudder-deg", *rudder_deg, "Rudder angle [deg]; positive: first turn to starboard")->required();
+    sub->add_option("--heading-deg", *heading_deg, "Heading change that reverses the rudder [deg]")->required();
+    actions.emplace_back(sub, [=]() {
+      if (!(std::abs(*heading_deg) > 0.0))
+        throw InputError("command line", "--heading-deg", "a non-zero check angle", std::to_string(*heading_deg));
+      const Ship ship = load_ship(o->ship_path);
+      const SimulationModel model = build_simulation_model(ship);
+      const ManoeuvreSetup setup = setup_from(*o, 300.0);
+      const ManoeuvreRun run = run_zigzag(model, model.parameters, setup, *rudder_deg * kDeg, *heading_deg * kDeg);
+      require_completed(run);
+      const ZigzagMeasures m = zigzag_measures(track_samples(run.result), run.execute_time_s,
+                                               std::abs(*rudder_deg) * kDeg, std::abs(*heading_deg) * kDeg, o->ship_path);
+      write_outputs(*o, model, run);
+      if (o->json) {
+        nlohmann::json j = {{"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"heading_deg", *heading_deg},
+                            {"approach_speed_m_s", setup.approach_speed_m_s}, {"propeller_rps", run.propeller_rps},
+                            {"first_overshoot_deg", opt(m.first_overshoot_rad, 1 / kDeg)},
+                            {"second_overshoot_deg", opt(m.second_overshoot_rad, 1 / kDeg)},
+                            {"time_to_second_execute_s", opt(m.time_to_second_execute_s)},
+                            {"initial_turning_time_s", opt(m.initial_turning_time_s)},
+                            {"warnings", m.warnings}};
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << "Zigzag " << *rudder_deg << "/" << *heading_deg << " of " << ship.name << " at "
+                  << setup.approach_speed_m_s << " m/s\n"
+                  << "  first overshoot          " << show(m.first_overshoot_rad, 1 / kDeg, 2, "deg") << "\n"
+                  << "  second overshoot         " << show(m.second_overshoot_rad, 1 / kDeg, 2, "deg") << "\n"
+                  << "  time to second execute   " << show(m.time_to_second_execute_s, 1, 1, "s") << "\n";
+        for (const auto& w : m.warnings) std::cout << "  warning: " << w << "\n";
+      }
+      return 0;
+    });
+  }
+}
+
+}  // namespace dissel::cli

@@ -1,0 +1,141 @@
+#include "manoeuvre_common.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <system_error>
+
+#include "commands.h"
+#include "dissel/core/error.h"
+#include "dissel/io/atomic_file.h"
+
+namespace dissel::cli {
+
+void add_common(CLI::App* sub, CommonOptions& o, bool speed_required, const std::string& file_name,
+                const std::string& file_help) {
+  sub->add_option(file_name, o.ship_path, file_help)->required();
+  auto* kn = sub->add_option("--speed-kn", o.speed_kn, "Approach speed [kn]");
+  auto* ms = sub->add_option("--speed-m-s", o.speed_m_s, "Approach speed [m/s]");
+  kn->excludes(ms);
+  ms->excludes(kn);
+  if (speed_required)
+    sub->callback([kn, ms]() {
+      if (kn->count() + ms->count() == 0) throw CLI::RequiredError("--speed-kn or --speed-m-s");
+    });
+  sub->add_option("--propeller-rps", o.propeller_rps,
+                  "Propeller rate [1/s] (default: self-propulsion at the approach speed)");
+  sub->add_option("--duration-s", o.duration_s, "Duration after the execute [s]");
+  sub->add_option("--initial-heading-deg", o.heading_deg, "Initial heading [deg]");
+  sub->add_option("--output-interval-s", o.output_interval_s, "Time between output samples [s]");
+  sub->add_option("--time-step-s", o.time_step_s,
+                  "Integration step [s] (rk4; dopri5's first step)");
+  sub->add_option("--integrator", o.integrator, "rk4 (fixed step) or dopri5 (adaptive)")
+      ->check(CLI::IsMember({"rk4", "dopri5"}));
+  sub->add_option("--out", o.out_dir, "Folder for timeseries.csv");
+  sub->add_flag("--json", o.json, "Machine-readable output");
+}
+
+double speed_m_s(const CommonOptions& o) {
+  const double v = o.speed_m_s ? *o.speed_m_s : o.speed_kn.value_or(0.0) * kKnot;
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw InputError("command line", o.speed_m_s ? "--speed-m-s" : "--speed-kn", "a positive speed",
+                     std::to_string(v));
+  return v;
+}
+
+ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
+  ManoeuvreSetup s;
+  s.approach_speed_m_s = speed_m_s(o);
+  s.propeller_rps = o.propeller_rps;
+  s.initial_heading_rad = o.heading_deg * kDeg;
+  s.duration_s = o.duration_s.value_or(default_duration);
+  if (!(s.duration_s > 0.0))
+    throw InputError("command line", "--duration-s", "a positive duration",
+                     std::to_string(s.duration_s));
+  if (!(o.output_interval_s > 0.0))
+    throw InputError("command line", "--output-interval-s", "a positive interval",
+                     std::to_string(o.output_interval_s));
+  if (!(o.time_step_s > 0.0))
+    throw InputError("command line", "--time-step-s", "a positive step",
+                     std::to_string(o.time_step_s));
+  s.output_interval_s = o.output_interval_s;
+  s.integrator.method = o.integrator;
+  s.integrator.time_step_s = o.time_step_s;
+  return s;
+}
+
+std::string csv_number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v;
+  return s.str();
+}
+
+std::string timeseries_csv(const SimulationModel& model, const SimulationResult& r) {
+  std::ostringstream out;
+  out << "# dissel time series: ship " << model.ship.name << "\n"
+      << "# Frames and signs: docs/frames.md (earth x, y; heading from earth x, positive to port;"
+         " roll positive starboard down; rudder positive turns to starboard).\n"
+      << "# Forces in the ship frame about the centre of gravity, kN and kN m.\n";
+  out << "time_s,x_m,y_m,heading_deg,drift_deg,roll_deg,pitch_deg,heave_m,u_m_s,v_m_s,r_deg_s,"
+         "rudder_deg,rudder_order_deg,hull_x_kN,hull_y_kN,hull_k_kNm,hull_n_kNm,rudder_x_kN,"
+         "rudder_y_kN,rudder_k_kNm,rudder_n_kNm,propeller_x_kN,hydrostatic_z_kN,hydrostatic_k_kNm,"
+         "hydrostatic_m_kNm,roll_damping_kNm\n";
+  for (const auto& rec : r.records) {
+    const auto& x = rec.state;
+    const auto& f = rec.forces;
+    const double values[] = {rec.time_s,
+                             x(kX),
+                             x(kY),
+                             x(kYaw) / kDeg,
+                             drift_angle(x) / kDeg,
+                             x(kRoll) / kDeg,
+                             x(kPitch) / kDeg,
+                             x(kZ) - model.rest_cog_z_m,
+                             x(kU),
+                             x(kV),
+                             x(kR) / kDeg,
+                             x(kRudder) / kDeg,
+                             rec.rudder_order_rad / kDeg,
+                             f.hull.force.x() / 1e3,
+                             f.hull.force.y() / 1e3,
+                             f.hull.moment.x() / 1e3,
+                             f.hull.moment.z() / 1e3,
+                             f.rudder.force.x() / 1e3,
+                             f.rudder.force.y() / 1e3,
+                             f.rudder.moment.x() / 1e3,
+                             f.rudder.moment.z() / 1e3,
+                             f.propeller.force.x() / 1e3,
+                             f.hydrostatic.force.z() / 1e3,
+                             f.hydrostatic.moment.x() / 1e3,
+                             f.hydrostatic.moment.y() / 1e3,
+                             f.damping.moment.x() / 1e3};
+    bool first = true;
+    for (double v : values) {
+      if (!std::isfinite(v)) throw std::runtime_error("non-finite value in a completed simulation");
+      out << (first ? "" : ",") << csv_number(v);
+      first = false;
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+void require_completed(const ManoeuvreRun& run) {
+  if (!run.result.completed) throw SimulationFailed(run.result.message);
+}
+
+void write_timeseries(const std::string& out_dir, const SimulationModel& model,
+                      const ManoeuvreRun& run) {
+  if (out_dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir, "", "a folder that can be created", ec.message());
+  write_file_atomic(out_dir + "/timeseries.csv", timeseries_csv(model, run.result));
+}
+
+void write_outputs(const CommonOptions& o, const SimulationModel& model, const ManoeuvreRun& run) {
+  write_timeseries(o.out_dir, model, run);
+}
+
+}  // namespace dissel::cli

@@ -1,0 +1,52 @@
+// What the manoeuvre subcommands (turning, zigzag, simulate) share: the simulation options
+// and the setup built from them, and the time-series output. The time series is written
+// atomically and from a finished run only, so a diverged run never leaves a file behind.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "dissel/manoeuvres/manoeuvres.h"
+
+namespace dissel::cli {
+
+inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
+inline constexpr double kKnot = 1852.0 / 3600.0;
+
+struct CommonOptions {
+  std::string ship_path;
+  std::optional<double> speed_kn, speed_m_s, propeller_rps, duration_s;
+  double heading_deg = 0.0, output_interval_s = 0.5, time_step_s = 0.05;
+  std::string integrator = "rk4";
+  std::string out_dir;
+  bool json = false;
+};
+
+// Adds the positional file and the common flags. `file_name` and `file_help` name the
+// positional argument (simulate takes a ship or a case file there).
+void add_common(CLI::App* sub, CommonOptions& o, bool speed_required,
+                const std::string& file_name = "SHIP",
+                const std::string& file_help = "Ship file (JSON)");
+
+// The approach speed from --speed-m-s or --speed-kn, in m/s; InputError unless positive.
+double speed_m_s(const CommonOptions& o);
+
+// The manoeuvre setup from the flags; `default_duration` [s] applies without --duration-s.
+ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration);
+
+// A number for CSV output, 9 significant digits (enough to round-trip a float-accurate value).
+std::string csv_number(double v);
+
+// The time series as CSV text: the kinematics, then the forces in kN and kN m.
+std::string timeseries_csv(const SimulationModel& model, const SimulationResult& r);
+
+// Stops on an unfinished run (its message carries the time and state); writes nothing then.
+void require_completed(const ManoeuvreRun& run);
+
+// Writes OUT_DIR/timeseries.csv atomically (creating the folder); nothing when out_dir is empty.
+void write_timeseries(const std::string& out_dir, const SimulationModel& model,
+                      const ManoeuvreRun& run);
+void write_outputs(const CommonOptions& o, const SimulationModel& model, const ManoeuvreRun& run);
+
+}  // namespace dissel::cli
