@@ -34,3 +34,13 @@ if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE DISSEL_CLI_PATH="$<TARGET_FILE:dissel_cli>")
   add_dependencies(cli_test dissel_cli)
 endif()
+
+# find_package(dissel) from an installed tree works for a downstream project (not in the
+# sanitizer build, whose library needs the sanitizer runtime at link time).
+if(NOT DISSEL_SANITIZE)
+add_test(NAME downstream.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/check.cmake)
+set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)
+endif()
