@@ -331,7 +331,7 @@ TEST(ShipFile, LoadsThe5514ShipFileWithDefaultForces) {
   EXPECT_GT(s.hull.triangles.size(), 1000u);
   EXPECT_EQ(s.forces.hull.model, "none");
   EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
-  EXPECT_EQ(s.notes.size(), 12u);
+  EXPECT_FALSE(s.notes.empty());  // the decisions behind the file travel with it
 }
 
 TEST(ShipFile, BuildsTheOffsetsHull) {

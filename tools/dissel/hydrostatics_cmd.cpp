@@ -148,6 +148,7 @@ void register_hydrostatics_commands(CLI::App& app,
         j["ship"] = ship.name;
         j["kg_m"] = kg_m;
         j["gm_transverse_m"] = h.km_transverse_m - kg_m;
+        j["gm_m"] = h.km_transverse_m - kg_m;  // the transverse GM, under its usual name
         j["gm_longitudinal_m"] = h.km_longitudinal_m - kg_m;
         j["density_kg_m3"] = ship.water.density_kg_m3;
         std::cout << j.dump(2) << "\n";
@@ -183,6 +184,7 @@ void register_hydrostatics_commands(CLI::App& app,
         j["tcg_m"] = ship.centre_of_gravity_m.y();
         j["kg_m"] = ship.centre_of_gravity_m.z();
         j["gm_transverse_m"] = eq.gm_transverse_m;
+        j["gm_m"] = eq.gm_transverse_m;
         j["gm_longitudinal_m"] = eq.gm_longitudinal_m;
         std::cout << j.dump(2) << "\n";
       } else {
