@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -51,9 +54,31 @@ void expect_outward_about(const TriangleMesh& mesh, const Eigen::Vector3d& insid
   }
 }
 
-InputError loft_error(const std::vector<Section>& sections, int girth_points) {
+// The area between a half-section and the centre plane, up to the deck edge.
+double half_section_area(const Points& p) {
+  double twice = p.back().x() * p.back().y();  // the deck, from the deck edge to y = 0
+  for (std::size_t j = 0; j + 1 < p.size(); ++j) {
+    twice += p[j].x() * p[j + 1].y() - p[j + 1].x() * p[j].y();
+  }
+  return 0.5 * twice;
+}
+
+// A flat bottom to (2, 0), a round bilge of radius 1 about (2, 1) given every 30 degrees,
+// a vertical side to the deck edge (3, 3): area 2 + pi/4 + 6.
+Points bilge_section() {
+  Points p = {{0.0, 0.0}, {2.0, 0.0}};
+  for (double deg : {30.0, 60.0}) {
+    const double t = deg * std::numbers::pi / 180.0;
+    p.emplace_back(2.0 + std::sin(t), 1.0 - std::cos(t));
+  }
+  for (double z : {1.0, 2.0, 3.0}) p.emplace_back(3.0, z);
+  return p;
+}
+
+InputError loft_error(const std::vector<Section>& sections, int girth_points,
+                      SectionCurve curve = SectionCurve::kStraight) {
   try {
-    loft_sections(sections, girth_points, "test sections");
+    loft_sections(sections, girth_points, "test sections", curve);
   } catch (const InputError& e) {
     return e;
   }
@@ -95,6 +120,130 @@ TEST(LoftSections, ResamplingCutsAMissedCornerByTheExpectedArea) {
   const TriangleMesh mesh = loft_sections(prism(box_section(2.0, 6.0), {0.0, L}), 4, "box");
   const double area = 2.0 * (2.0 * 6.0 - 0.5 * 2.0 * (2.0 / 3.0));
   EXPECT_NEAR(signed_volume(mesh), area * L, 1e-12 * area * L);
+}
+
+TEST(LoftSections, SmoothCurveKeepsTheBoxCornerAtAnyGirthCount) {
+  // The bilge corner is a corner of the smooth curve, so it is always a girth point, and
+  // the straight bottom and side stay straight: the loft is the box itself.
+  const double L = 30.0, B = 4.0, D = 6.0;
+  for (int girth : {3, 4, 6, 10, 25}) {
+    const TriangleMesh mesh = loft_sections(prism(box_section(B / 2, D), {0.0, 10.0, 30.0}), girth,
+                                            "box", SectionCurve::kSmooth);
+    expect_closed_and_oriented(mesh);
+    expect_outward_about(mesh, {L / 2, 0.0, D / 2});
+    EXPECT_NEAR(signed_volume(mesh), L * B * D, 1e-12 * L * B * D) << girth;
+  }
+  // With 4 points: the keel, the corner, then the side in two (girth 2 + 6: 1 + 2 intervals).
+  const Points resampled = resample_smooth(box_section(2.0, 6.0), 4);
+  EXPECT_EQ(resampled, (Points{{0.0, 0.0}, {2.0, 0.0}, {2.0, 3.0}, {2.0, 6.0}}));
+  // Too few points for every corner: evenly in girth, as resample_by_girth.
+  EXPECT_EQ(resample_smooth(box_section(2.0, 6.0), 2), (Points{{0.0, 0.0}, {2.0, 6.0}}));
+
+  EXPECT_THROW(resample_smooth(box_section(2.0, 6.0), 1), std::invalid_argument);
+  EXPECT_THROW(resample_smooth({{0.0, 0.0}}, 3), std::invalid_argument);
+}
+
+TEST(LoftSections, SmoothCurveLoftsAStepAndAFlatBottomExactly) {
+  const Points stepped = {{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}};
+  for (int girth : {5, 6, 9, 20}) {
+    const TriangleMesh mesh =
+        loft_sections(prism(stepped, {0.0, 3.0}), girth, "stepped", SectionCurve::kSmooth);
+    expect_closed_and_oriented(mesh);
+    EXPECT_NEAR(signed_volume(mesh), 3.0 * 2.0 * (1.0 * 1.0 + 2.0 * 1.0), 1e-12) << girth;
+  }
+  const TriangleMesh flat =
+      loft_sections(prism(box_section(4.0, 2.0), {1.0, 6.0}), 7, "flat", SectionCurve::kSmooth);
+  expect_closed_and_oriented(flat);
+  EXPECT_NEAR(signed_volume(flat), 5.0 * 8.0 * 2.0, 1e-12);
+}
+
+TEST(LoftSections, SmoothCurvePassesThroughTheCornersAndKeepsStraightRunsStraight) {
+  const Points given = bilge_section();
+  for (int girth : {9, 25, 100}) {
+    const Points p = resample_smooth(given, girth);
+    ASSERT_EQ(p.size(), static_cast<std::size_t>(girth));
+    EXPECT_EQ(p.front(), given.front());
+    EXPECT_EQ(p.back(), given.back());
+    EXPECT_NE(std::find(p.begin(), p.end(), Eigen::Vector2d(2.0, 0.0)), p.end()) << girth;
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      EXPECT_GE(p[k].y(), p[k - 1].y());  // z never decreases
+      if (p[k].y() == 0.0) {
+        EXPECT_GT(p[k].x(), p[k - 1].x());  // the flat bottom, stepping outward
+      }
+      if (p[k].y() > 2.0) {
+        EXPECT_NEAR(p[k].x(), 3.0, 1e-12);  // the side
+      }
+      // Off the curve by a fraction of a chord's sagitta (equal area): at most 9 mm.
+      EXPECT_LE(p[k].x(), 3.0 + 0.01);
+    }
+  }
+  // With 5 points one vertex stands for the whole bilge: it holds the area by standing
+  // out 0.23 m from the side, which is the most it may (the sagitta of its chord).
+  const Points coarse = resample_smooth(given, 5);
+  EXPECT_EQ(coarse[2], Eigen::Vector2d(2.0, 0.0));
+  EXPECT_NEAR(coarse[3].x(), 3.234, 0.001);
+}
+
+TEST(LoftSections, SmoothCurveHoldsTheAreaOfTheRoundBilge) {
+  // The given polygon cuts 0.4 % of the area from the three chords on the bilge; girth
+  // points on it cut more. The smooth curve through the same points is within 3.3e-4 of
+  // the circle (measured: -3.1e-4 with 2000 points on it), and the equal-area polygon holds
+  // the area of the curve with 9 points as with 2000 (measured within 3.2e-5).
+  const Points given = bilge_section();
+  const double exact = 2.0 + std::numbers::pi / 4.0 + 6.0;
+  EXPECT_NEAR(half_section_area(given) / exact - 1.0, -4.03e-3, 1e-5);
+  const double curve = half_section_area(resample_smooth(given, 2000));
+  EXPECT_NEAR(curve / exact - 1.0, -3.13e-4, 1e-5);
+  for (int girth : {9, 13, 25, 50}) {
+    const double area = half_section_area(resample_smooth(given, girth));
+    EXPECT_NEAR(area / curve - 1.0, 0.0, 4e-5) << girth;
+    const double cut = half_section_area(resample_by_girth(given, girth));
+    EXPECT_LT(cut / exact - 1.0, -4.0e-3) << girth;
+  }
+}
+
+TEST(LoftSections, SmoothCurveLoftsARoundHullTwentyTimesCloser) {
+  // A quarter circle of radius 2 given every 22.5 degrees from the keel to the side, then
+  // a vertical side of 1 m: section area 2 (pi + 2), prism 10 m long.
+  Points round = {{0.0, 0.0}};
+  for (int k = 1; k <= 4; ++k) {
+    const double t = k * std::numbers::pi / 8.0;
+    round.emplace_back(2.0 * std::sin(t), 2.0 - 2.0 * std::cos(t));
+  }
+  round.emplace_back(2.0, 3.0);
+  const double exact = 10.0 * 2.0 * (std::numbers::pi + 2.0);
+  for (int girth : {5, 9, 17}) {
+    const double smooth = signed_volume(
+        loft_sections(prism(round, {0.0, 10.0}), girth, "round", SectionCurve::kSmooth));
+    const double straight = signed_volume(loft_sections(prism(round, {0.0, 10.0}), girth, "round"));
+    EXPECT_NEAR(smooth / exact - 1.0, 0.0, 8e-4) << girth;  // measured -6.3e-4 .. -7.7e-4
+    EXPECT_LT(straight / exact - 1.0, -1.5e-2) << girth;    // measured -1.6e-2 .. -4.1e-2
+  }
+}
+
+TEST(LoftSections, SmoothCurveFollowsASectionThatBulgesAndNarrows) {
+  // A sonar-dome-like section: out to 1.2 m, in to 0.4 m, out to the deck edge. The
+  // monotone cubic adds no wiggle: z never decreases, and no point stands out beyond the
+  // widest given point by more than the equal-area offset.
+  const Points dome = {{0.0, -1.0}, {1.0, -0.5}, {1.2, 0.0}, {0.5, 0.5}, {0.4, 1.0}, {1.5, 2.0}};
+  for (int girth : {9, 25, 40}) {
+    const Points p = resample_smooth(dome, girth);
+    EXPECT_EQ(p.front(), dome.front());
+    EXPECT_EQ(p.back(), dome.back());
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      EXPECT_GT(p[k].y(), p[k - 1].y());
+      EXPECT_GT(p[k].x(), 0.0);
+      EXPECT_LE(p[k].x(), 1.5 + 0.02);
+    }
+  }
+}
+
+TEST(LoftSections, KeptPointsIgnoreTheCurve) {
+  const auto s = prism(bilge_section(), {0.0, 2.0});
+  const TriangleMesh a = loft_sections(s, kKeepSectionPoints, "kept");
+  const TriangleMesh b = loft_sections(s, kKeepSectionPoints, "kept", SectionCurve::kSmooth);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.triangles, b.triangles);
 }
 
 TEST(LoftSections, FlatBottomRunsAreFannedIntoTheEndCaps) {
@@ -207,9 +356,11 @@ TEST(LoftSections, RejectsBadHalfSections) {
   for (const Case& c : cases) {
     auto s = prism(box_section(1, 1), {0.0, 1.0, 2.0});
     s[1].half_breadth_yz = c.section;
-    const InputError e = loft_error(s, 5);
-    EXPECT_EQ(e.location(), "station 1 (x = 1 m)");
-    EXPECT_NE(e.expected().find(c.expected_fragment), std::string::npos) << e.what();
+    for (SectionCurve curve : {SectionCurve::kStraight, SectionCurve::kSmooth}) {
+      const InputError e = loft_error(s, 5, curve);
+      EXPECT_EQ(e.location(), "station 1 (x = 1 m)");
+      EXPECT_NE(e.expected().find(c.expected_fragment), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -232,6 +383,10 @@ TEST(LoftSections, RejectsSidesTouchingTheCentrePlaneAboveTheKeel) {
   const InputError e = loft_error(s, 5);
   EXPECT_EQ(e.location(), "station 0 (x = 0 m)");
   EXPECT_EQ(e.found(), "y = 0 at girth point 1 (z = 0.603553391)");
+  // The smooth curve stays on the fin too (the cubic between two points at y = 0 is y = 0).
+  const InputError smooth = loft_error(s, 5, SectionCurve::kSmooth);
+  EXPECT_EQ(smooth.location(), "station 0 (x = 0 m)");
+  EXPECT_NE(smooth.found().find("y = 0 at girth point 1"), std::string::npos);
 }
 
 TEST(LoftSections, RejectsBadGirthCounts) {

@@ -37,7 +37,7 @@ const std::string kBox =
 TEST(Offsets, Reads5415TableWithItsSourceComments) {
   const OffsetsTable t = read_offsets_csv(kOffsets);
   EXPECT_EQ(t.source, kOffsets);
-  ASSERT_EQ(t.stations.size(), 54u);
+  ASSERT_EQ(t.stations.size(), 59u);  // 54 sampled first, 5 added at the transom and dome nose
   ASSERT_EQ(t.waterlines_z_m.size(), 33u);
   EXPECT_EQ(t.waterlines_z_m.front(), -3.0);
   EXPECT_EQ(t.waterlines_z_m[20], 6.15);
@@ -50,7 +50,7 @@ TEST(Offsets, Reads5415TableWithItsSourceComments) {
   EXPECT_TRUE(origin_kept);
   // First data row: x = -1.400, zmin 10.972, zmax 11.079, one value 0.327 at z = 11.
   const auto& first = t.stations.front();
-  EXPECT_EQ(first.line, 11);
+  EXPECT_EQ(first.line, 14);  // after 12 comment lines and the header
   EXPECT_EQ(first.x_m, -1.4);
   EXPECT_EQ(first.zmin_m, 10.972);
   EXPECT_EQ(first.zmax_m, 11.079);
@@ -63,17 +63,24 @@ TEST(Offsets, Reads5415TableWithItsSourceComments) {
 }
 
 TEST(Offsets, The5415MeshIsClosedOutwardAndMatchesTheStlVolume) {
+  if (!std::filesystem::exists(kStl)) GTEST_SKIP() << "reference hull not found at " << kStl;
   const TriangleMesh mesh = mesh_from_offsets(read_offsets_csv(kOffsets), 25);
   TriangleMesh copy = mesh;
   validate_and_orient(copy, "copy");  // closed, consistent; must not need a flip
   EXPECT_EQ(copy.triangles, mesh.triangles);
   const double volume = signed_volume(mesh);
   const double stl_volume = signed_volume(load_stl_mesh(kStl));
-  // Measured: STL 20739.1 m^3, offsets (25 girth points) 20786.2 m^3, +0.23 %. The
-  // offsets hold the side vertical from the highest waterline to the deck, which adds a
-  // little, while chords between the stations 3.55 m apart cut a little.
+  // Measured (59 stations): STL 20739.1 m^3, offsets (25 girth points, smooth sections)
+  // +0.63 %; lofted as polygons (kStraight) +0.39 %. Below the waterline the two agree within
+  // 0.04 % (tests/oracles/dtmb5415_test.cpp); the excess is above z = 10 m, where the table holds the side vertical from the highest
+  // waterline to each section's highest point and closes it with a flat deck there.
   EXPECT_NEAR(stl_volume, 20739.07, 0.01);
-  EXPECT_NEAR(volume / stl_volume - 1.0, 0.0023, 0.0005);
+  EXPECT_NEAR(volume / stl_volume - 1.0, 0.00633, 0.0001);
+  const double polygons =
+      signed_volume(mesh_from_offsets(read_offsets_csv(kOffsets), 25, SectionCurve::kStraight));
+  EXPECT_NEAR(polygons / stl_volume - 1.0, 0.00389, 0.0001);
+  // 59 stations x 24 quads x 4 triangles, the caps and decks: the default cost.
+  EXPECT_EQ(mesh.triangles.size(), 5730u);
 
   const BoundingBox box = bounding_box(mesh);
   EXPECT_EQ(box.min.x(), -1.4);
@@ -99,12 +106,28 @@ TEST(Offsets, SectionsFollowTheStatedRule) {
 }
 
 TEST(Offsets, BoxTableLoftsToItsExactVolume) {
-  // Girth 2 + 3 = 5 with the corner at 2/5: 6 or 11 girth points hit it.
+  // Girth 2 + 3 = 5 with the corner at 2/5. The smooth curve keeps the corner at any
+  // girth count (three points or more) and the bottom and side straight; as polygons,
+  // only 6 or 11 girth points (or 16, ...) hit the corner.
   const OffsetsTable t = parse_offsets_csv(kBox, "box.csv");
   EXPECT_EQ(t.comments, std::vector<std::string>{"a box"});
-  for (int girth : {6, 11}) {
-    EXPECT_NEAR(signed_volume(mesh_from_offsets(t, girth)), 10.0 * 4.0 * 3.0, 1e-12);
+  for (int girth : {3, 4, 6, 9, 11, 25}) {
+    EXPECT_NEAR(signed_volume(mesh_from_offsets(t, girth)), 10.0 * 4.0 * 3.0, 1e-12) << girth;
   }
+  for (int girth : {6, 11}) {
+    EXPECT_NEAR(signed_volume(mesh_from_offsets(t, girth, SectionCurve::kStraight)),
+                10.0 * 4.0 * 3.0, 1e-12);
+  }
+  EXPECT_LT(signed_volume(mesh_from_offsets(t, 9, SectionCurve::kStraight)), 10.0 * 4.0 * 3.0);
+}
+
+TEST(Offsets, MeshIsTheSmoothLoftOfTheSections) {
+  const OffsetsTable t = read_offsets_csv(kOffsets);
+  const TriangleMesh a = mesh_from_offsets(t, 17);
+  const TriangleMesh b =
+      loft_sections(sections_from_offsets(t), 17, t.source, SectionCurve::kSmooth);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.triangles, b.triangles);
 }
 
 struct FaultCase {

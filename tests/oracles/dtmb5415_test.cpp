@@ -4,6 +4,9 @@
 // 5514 ship file against the derivation in docs/hydrostatics.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/io/offsets.h"
 #include "dissel/io/ship_file.h"
@@ -33,21 +36,43 @@ TEST(Dtmb5415, StlMeshAtSimmanDraftGivesItsKnownVolumeAndLcb) {
   EXPECT_NEAR(h.waterplane_area_m2 / (kLpp * 19.06), 0.78, 0.03);  // plausible Cwp of a frigate
 }
 
+// How far the offsets hull may be from the STL hull at a draft (the measured figures, in
+// docs/hydrostatics.md, fit within these).
+struct Fidelity {
+  double draft_m;
+  double volume;      // relative
+  double waterplane;  // relative
+  double lcb_m, kb_m, km_m;
+};
+
+void expect_offsets_match_stl(const TriangleMesh& stl, const TriangleMesh& offsets,
+                              const Fidelity& tol) {
+  const HydrostaticCondition at{tol.draft_m, 0, 0, 0.5 * kLpp};
+  const auto a = compute_hydrostatics(stl, kSeaWater, at, kLpp);
+  const auto b = compute_hydrostatics(offsets, kSeaWater, at, kLpp);
+  SCOPED_TRACE("draft " + std::to_string(tol.draft_m));
+  EXPECT_NEAR(b.volume_m3 / a.volume_m3 - 1.0, 0.0, tol.volume);
+  EXPECT_NEAR(b.waterplane_area_m2 / a.waterplane_area_m2 - 1.0, 0.0, tol.waterplane);
+  EXPECT_NEAR(b.centre_of_buoyancy_m.x() - a.centre_of_buoyancy_m.x(), 0.0, tol.lcb_m);
+  EXPECT_NEAR(b.centre_of_buoyancy_m.z() - a.centre_of_buoyancy_m.z(), 0.0, tol.kb_m);
+  EXPECT_NEAR(b.km_transverse_m - a.km_transverse_m, 0.0, tol.km_m);
+}
+
 TEST(Dtmb5415, OffsetsHullMatchesTheStlHull) {
+  // Measured (25 girth points, smooth sections, 5730 facets), offsets minus STL:
+  //   4.00 m: V -0.04 %, A_wp -0.06 %, LCB -0.020 m, KB +0.005 m, KM_T -0.015 m
+  //   6.15 m: V -0.01 %, A_wp -0.04 %, LCB -0.005 m, KB +0.003 m, KM_T -0.003 m
+  //   7.00 m: V -0.01 %, A_wp -0.02 %, LCB +0.004 m, KB +0.002 m, KM_T +0.000 m
+  // Before the smooth sections and the five stations added at the transom edge and the dome
+  // nose (data/hulls/dtmb5415_offsets.csv): -1.17 %, -0.71 %, -0.65 % in volume.
   const std::string path = test::shared_data_path("hulls/dtmb5415.stl");
   DISSEL_REQUIRE_FILE(path);
   const TriangleMesh stl = load_stl_mesh(path);
   const TriangleMesh offsets = mesh_from_offsets(
       read_offsets_csv(test::project_path("data/hulls/dtmb5415_offsets.csv")), 25);
+  EXPECT_EQ(offsets.triangles.size(), 5730u);
   for (double draft : {4.0, 6.15, 7.0}) {
-    const auto a = compute_hydrostatics(stl, kSeaWater, {draft, 0, 0, 0.5 * kLpp}, kLpp);
-    const auto b = compute_hydrostatics(offsets, kSeaWater, {draft, 0, 0, 0.5 * kLpp}, kLpp);
-    SCOPED_TRACE("draft " + std::to_string(draft));
-    EXPECT_NEAR(b.volume_m3 / a.volume_m3 - 1.0, 0.0, 0.01);
-    EXPECT_NEAR(b.waterplane_area_m2 / a.waterplane_area_m2 - 1.0, 0.0, 0.01);
-    EXPECT_NEAR(b.centre_of_buoyancy_m.x() - a.centre_of_buoyancy_m.x(), 0.0, 0.3);
-    EXPECT_NEAR(b.centre_of_buoyancy_m.z() - a.centre_of_buoyancy_m.z(), 0.0, 0.05);
-    EXPECT_NEAR(b.km_transverse_m - a.km_transverse_m, 0.0, 0.1);
+    expect_offsets_match_stl(stl, offsets, {draft, 0.0006, 0.001, 0.03, 0.006, 0.02});
   }
 }
 

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "dissel/io/case_file.h"
+
 #include "dissel/manoeuvres/manoeuvres.h"
 
 namespace dissel::cli {
@@ -17,7 +19,7 @@ inline constexpr double kKnot = 1852.0 / 3600.0;
 struct CommonOptions {
   std::string ship_path;
   std::optional<double> speed_kn, speed_m_s, propeller_rps, duration_s;
-  double heading_deg = 0.0, output_interval_s = 0.5, time_step_s = 0.05;
+  double heading_deg = 0.0, output_interval_s = 0.5, time_step_s = kDefaultCaseTimeStepS;
   std::string integrator = "rk4";
   std::string out_dir;
   bool json = false;

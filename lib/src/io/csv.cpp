@@ -2,13 +2,13 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <system_error>
 #include <unordered_set>
 
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
@@ -19,24 +19,6 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
   return s;
-}
-
-// Cell text in a message: quoted, bounded, control bytes escaped.
-std::string quote(std::string_view text) {
-  constexpr std::size_t kMaxShown = 60;
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (text.size() > kMaxShown) out += "...";
-  return out + "'";
 }
 
 std::string line_name(int line) { return "line " + std::to_string(line); }
@@ -69,14 +51,14 @@ std::vector<std::string> split_cells(std::string_view line, int line_number,
         throw InputError(
             source, line_name(line_number),
             "a closing '\"' on the same line (cell " + std::to_string(cells.size() + 1) + ")",
-            quote(line.substr(open)));
+            quote_for_message(line.substr(open)));
       }
       while (pos < line.size() && is_blank(line[pos])) ++pos;
       if (pos < line.size() && line[pos] != ',') {
         throw InputError(source, line_name(line_number),
                          "',' or the end of the line after a quoted cell (cell " +
                              std::to_string(cells.size() + 1) + ")",
-                         quote(line.substr(open)));
+                         quote_for_message(line.substr(open)));
       }
     } else {
       const std::size_t begin = pos;
@@ -86,7 +68,7 @@ std::vector<std::string> split_cells(std::string_view line, int line_number,
         throw InputError(source, line_name(line_number),
                          "a '\"' only at the start and end of a quoted cell (cell " +
                              std::to_string(cells.size() + 1) + ")",
-                         quote(text));
+                         quote_for_message(text));
       }
       cell.assign(text);
     }
@@ -147,7 +129,7 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
         }
         if (!seen.insert(cells[i]).second) {
           throw InputError(source, line_name(line_number) + " (header)", "distinct column names",
-                           quote(cells[i]) + " twice");
+                           quote_for_message(cells[i]) + " twice");
         }
       }
       table.columns = std::move(cells);
@@ -196,7 +178,7 @@ double CsvTable::number(std::size_t row, int col) const {
   const std::optional<double> value = parse_number(cell);
   if (!value || !std::isfinite(*value)) {
     throw InputError(source, line_name(r.line) + ", column " + name, "a finite number",
-                     cell.empty() ? "an empty cell" : quote(cell));
+                     cell.empty() ? "an empty cell" : quote_for_message(cell));
   }
   return *value;
 }

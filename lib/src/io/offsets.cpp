@@ -7,6 +7,7 @@
 
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
+#include "dissel/io/text.h"
 #include "dissel/io/csv.h"
 
 namespace dissel {
@@ -24,22 +25,7 @@ std::string cell_location(int line, const std::string& column) {
   return "line " + std::to_string(line) + ", column " + column;
 }
 
-// Cell text in a message: quoted, bounded, control bytes escaped (as dissel/io/csv.h does).
-std::string quoted(const std::string& text) {
-  constexpr std::size_t kMaxShown = 60;
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + (text.size() > kMaxShown ? "...'" : "'");
-}
+std::string quoted(const std::string& text) { return quote_for_message(text); }
 
 // The header is the format's only self-description, so it is held to the letter.
 std::vector<double> parse_header(const CsvTable& csv) {
@@ -170,8 +156,8 @@ std::vector<Section> sections_from_offsets(const OffsetsTable& table) {
   return sections;
 }
 
-TriangleMesh mesh_from_offsets(const OffsetsTable& table, int girth_points) {
-  return loft_sections(sections_from_offsets(table), girth_points, table.source);
+TriangleMesh mesh_from_offsets(const OffsetsTable& table, int girth_points, SectionCurve curve) {
+  return loft_sections(sections_from_offsets(table), girth_points, table.source, curve);
 }
 
 }  // namespace dissel

@@ -1,11 +1,9 @@
 #include "dissel/io/ship_file.h"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -18,13 +16,17 @@
 #include "dissel/core/error.h"
 #include "dissel/geometry/wigley.h"
 #include "dissel/io/atomic_file.h"
+#include "dissel/io/json_reader.h"
 #include "dissel/io/offsets.h"
 #include "dissel/io/stl.h"
 
 namespace dissel {
 namespace {
 
-using Json = nlohmann::json;
+// The strict reading layer (dissel/io/json_reader.h), under the names the schema code uses.
+using Value = JsonValue;
+using Object = JsonObject;
+using Keys = std::span<const char* const>;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 // Deeper nesting than any ship file needs; the cap keeps printing a value in a message
@@ -32,344 +34,20 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr int kMaxDepth = 64;
 constexpr int kMaxCount = 100'000;  // stations, waterlines, girth points
 
-// ---------------------------------------------------------------------------------------
-// Messages
-
-std::string pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-// A JSON value as it would appear in the file, shortened for a message.
-std::string show(const Json& value) {
-  constexpr std::size_t kMaxShown = 80;
-  if (value.is_number_float() && !std::isfinite(value.get<double>())) return "a non-finite number";
-  std::string text = value.dump(-1, ' ', false, Json::error_handler_t::replace);
-  if (text.size() > kMaxShown) text = text.substr(0, kMaxShown - 3) + "...";
-  return text;
-}
-
-// A key in a message, as JSON writes it (quoted, escaped), shortened.
-std::string show_key(const std::string& key) { return show(Json(key)); }
-
 std::string format_number(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
 }
 
-using Keys = std::span<const char* const>;
-
-std::string join(Keys keys, const char* last_separator) {
-  std::string out;
-  std::size_t i = 0;
-  for (const char* k : keys) {
-    if (i > 0) out += i + 1 == keys.size() ? last_separator : ", ";
-    out += k;
-    ++i;
-  }
-  return out;
+// A position [x, y, z] in the hull frame.
+Eigen::Vector3d position(const Value& v) {
+  const std::string what = "a position [x, y, z] in m (hull frame: x from AP, y to port, z up)";
+  const std::vector<Value> items = v.array(what);
+  if (items.size() != 3) v.fail(what);
+  return {items[0].number("a finite x in m"), items[1].number("a finite y in m"),
+          items[2].number("a finite z in m")};
 }
-
-// ---------------------------------------------------------------------------------------
-// Syntax: a first pass with the SAX interface, which reports the position of a syntax
-// error and catches what the DOM parser lets through silently (a key given twice, where
-// the last one would win) or should not meet (absurd nesting).
-
-std::string line_and_column(std::string_view text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
-class SyntaxCheck : public nlohmann::json_sax<Json> {
- public:
-  SyntaxCheck(std::string_view text, const std::string& source) : text_(text), source_(source) {}
-
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override { return open(false); }
-  bool start_array(std::size_t) override { return open(true); }
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
-  bool key(string_t& key) override {
-    Frame& f = frames_.back();
-    if (!f.keys.insert(key).second) {
-      throw InputError(source_, pointer() + "/" + pointer_token(key), "each key once in an object",
-                       show_key(key) + " a second time");
-    }
-    f.current = pointer_token(key);
-    return true;
-  }
-  bool parse_error(std::size_t position, const std::string&,
-                   const nlohmann::detail::exception& error) override {
-    // nlohmann's message repeats its own position; keep only what went wrong.
-    std::string what = error.what();
-    if (const auto at = what.find("column "); at != std::string::npos) {
-      if (const auto colon = what.find(": ", at); colon != std::string::npos) {
-        what = what.substr(colon + 2);
-      }
-    } else if (const auto bracket = what.find("] "); bracket != std::string::npos) {
-      what = what.substr(bracket + 2);
-    }
-    throw InputError(source_, line_and_column(text_, position > 0 ? position - 1 : 0), "valid JSON",
-                     what);
-  }
-
- private:
-  struct Frame {
-    bool array = false;
-    std::string token;    // this container's own token in its parent
-    int next_index = 0;   // arrays: the index of the next element
-    std::string current;  // objects: the token of the key being read
-    std::set<std::string> keys;
-  };
-
-  std::string pointer() const {
-    std::string p;
-    for (std::size_t i = 1; i < frames_.size(); ++i) p += "/" + frames_[i].token;
-    return p;
-  }
-  // The token under which the value now starting sits in its parent.
-  std::string child_token() {
-    if (frames_.empty()) return "";
-    Frame& f = frames_.back();
-    return f.array ? std::to_string(f.next_index++) : f.current;
-  }
-  bool value() {
-    child_token();
-    return true;
-  }
-  bool open(bool array) {
-    std::string token = child_token();
-    if (static_cast<int>(frames_.size()) >= kMaxDepth) {
-      throw InputError(source_, pointer(),
-                       "objects and arrays nested at most " + std::to_string(kMaxDepth) + " deep",
-                       "deeper nesting");
-    }
-    Frame f;
-    f.array = array;
-    f.token = std::move(token);
-    frames_.push_back(std::move(f));
-    return true;
-  }
-  bool close() {
-    frames_.pop_back();
-    return true;
-  }
-
-  std::string_view text_;
-  const std::string& source_;
-  std::vector<Frame> frames_;
-};
-
-// ---------------------------------------------------------------------------------------
-// Schema: a JSON value that knows its JSON pointer, and an object view that rejects keys it
-// does not know up front, so that a misspelt key is reported as such rather than as the
-// missing key it was meant to be.
-
-class Object;
-
-class Value {
- public:
-  Value(const Json& json, std::string pointer, const std::string& source)
-      : json_(&json), pointer_(std::move(pointer)), source_(&source) {}
-
-  const Json& json() const { return *json_; }
-  const std::string& pointer() const { return pointer_; }
-  const std::string& source() const { return *source_; }
-
-  [[noreturn]] void fail(const std::string& expected) const {
-    throw InputError(*source_, pointer_, expected, show(*json_));
-  }
-  [[noreturn]] void fail(const std::string& expected, const std::string& found) const {
-    throw InputError(*source_, pointer_, expected, found);
-  }
-
-  double number(const std::string& what) const {
-    if (!json_->is_number()) fail(what);
-    const double v = json_->get<double>();
-    if (!std::isfinite(v)) fail(what);
-    return v;
-  }
-  double positive(const std::string& what) const {
-    const double v = number(what);
-    if (!(v > 0.0)) fail(what);
-    return v;
-  }
-  double non_negative(const std::string& what) const {
-    const double v = number(what);
-    if (!(v >= 0.0)) fail(what);
-    return v;
-  }
-  // A number in (lo, hi].
-  double in_range(double lo, double hi, const std::string& what) const {
-    const double v = number(what);
-    if (!(v > lo && v <= hi)) fail(what);
-    return v;
-  }
-  int integer(int lo, int hi, const std::string& what) const {
-    const std::string expected =
-        what + ", an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-    if (json_->is_number_unsigned()) {
-      const auto v = json_->get<std::uint64_t>();
-      if (v > static_cast<std::uint64_t>(hi) || static_cast<std::int64_t>(v) < lo) fail(expected);
-      return static_cast<int>(v);
-    }
-    if (json_->is_number_integer()) {
-      const auto v = json_->get<std::int64_t>();
-      if (v < lo || v > hi) fail(expected);
-      return static_cast<int>(v);
-    }
-    fail(expected);
-  }
-  std::string string(const std::string& what) const {
-    if (!json_->is_string()) fail(what);
-    return json_->get<std::string>();
-  }
-  std::string non_empty_string(const std::string& what) const {
-    std::string s = string(what);
-    if (s.empty()) fail(what);
-    return s;
-  }
-  std::vector<Value> array(const std::string& what) const {
-    if (!json_->is_array()) fail(what);
-    std::vector<Value> out;
-    out.reserve(json_->size());
-    for (std::size_t i = 0; i < json_->size(); ++i) {
-      out.emplace_back((*json_)[i], pointer_ + "/" + std::to_string(i), *source_);
-    }
-    return out;
-  }
-  std::vector<double> numbers(const std::string& element) const {
-    std::vector<double> out;
-    for (const Value& v : array("an array of numbers (" + element + ")")) {
-      out.push_back(v.number(element));
-    }
-    return out;
-  }
-  Eigen::Vector3d position() const {
-    const std::string what = "a position [x, y, z] in m (hull frame: x from AP, y to port, z up)";
-    const std::vector<Value> items = array(what);
-    if (items.size() != 3) fail(what);
-    return {items[0].number("a finite x in m"), items[1].number("a finite y in m"),
-            items[2].number("a finite z in m")};
-  }
-  bool boolean(const std::string& what) const {
-    if (!json_->is_boolean()) fail(what);
-    return json_->get<bool>();
-  }
-  // A number in [lo, hi) (or [lo, hi] with `closed`).
-  double from_up_to(double lo, double hi, bool closed, const std::string& what) const {
-    const double v = number(what);
-    if (!(v >= lo && (closed ? v <= hi : v < hi))) fail(what);
-    return v;
-  }
-  // One of a fixed list of names.
-  std::string choice(std::initializer_list<const char*> names) const {
-    const std::string what = "one of " + join(Keys(names.begin(), names.size()), ", ");
-    std::string s = string(what);
-    if (std::none_of(names.begin(), names.end(), [&](const char* n) { return s == n; })) {
-      fail(what);
-    }
-    return s;
-  }
-  Object object(std::initializer_list<const char*> keys) const;
-  Object object(Keys keys) const;
-
- private:
-  const Json* json_;
-  std::string pointer_;
-  const std::string* source_;
-};
-
-class Object {
- public:
-  Object(const Value& value, std::initializer_list<const char*> keys)
-      : Object(value, Keys(keys.begin(), keys.size())) {}
-  Object(const Value& value, Keys keys) : value_(value) {
-    const std::string list = "an object with the keys " + join(keys, " and ");
-    if (!value.json().is_object()) value.fail(list);
-    for (const auto& item : value.json().items()) {
-      const bool known =
-          std::any_of(keys.begin(), keys.end(), [&](const char* k) { return item.key() == k; });
-      if (!known) {
-        throw InputError(value.source(), child_pointer(item.key()),
-                         "one of the keys " + join(keys, " or "),
-                         "the unknown key " + show_key(item.key()));
-      }
-    }
-  }
-
-  bool has(const char* key) const { return value_.json().contains(key); }
-
-  Value operator[](const char* key) const {
-    const auto it = value_.json().find(key);
-    if (it == value_.json().end()) {
-      throw InputError(value_.source(), child_pointer(key),
-                       "the required key \"" + std::string(key) + "\"", "no such key");
-    }
-    return Value(*it, child_pointer(key), value_.source());
-  }
-
-  std::optional<Value> optional(const char* key) const {
-    if (!has(key)) return std::nullopt;
-    return (*this)[key];
-  }
-
-  // Which of `alternatives` is present; exactly one must be.
-  std::string exactly_one_of(std::initializer_list<const char*> alternatives) const {
-    std::vector<std::string> present;
-    for (const char* k : alternatives) {
-      if (has(k)) present.emplace_back(k);
-    }
-    if (present.size() != 1) {
-      std::string found = present.empty() ? "none of them" : "";
-      for (std::size_t i = 0; i < present.size(); ++i) {
-        found += (i == 0 ? "" : " and ") + ("\"" + present[i] + "\"");
-      }
-      throw InputError(value_.source(), value_.pointer(),
-                       "exactly one of the keys " +
-                           join(Keys(alternatives.begin(), alternatives.size()), " or "),
-                       found);
-    }
-    return present.front();
-  }
-
-  const Value& value() const { return value_; }
-
- private:
-  std::string child_pointer(std::string_view key) const {
-    return value_.pointer() + "/" + pointer_token(key);
-  }
-
-  Value value_;
-};
-
-Object Value::object(std::initializer_list<const char*> keys) const { return Object(*this, keys); }
-Object Value::object(Keys keys) const { return Object(*this, keys); }
 
 // ---------------------------------------------------------------------------------------
 // Sections of the schema, one function each (docs/ship-file.md follows the same order).
@@ -506,7 +184,7 @@ std::vector<Rudder> read_rudders(const Value& list) {
     r.name = o["name"].non_empty_string("a non-empty name");
     require_unique_name(o["name"], r.name, names, "rudder");
     r.area_m2 = o["area_m2"].positive("a positive movable area in m^2");
-    r.position_m = o["position_m"].position();
+    r.position_m = position(o["position_m"]);
     r.span_m = o["span_m"].positive("a positive span in m");
     r.root_chord_m = o["root_chord_m"].positive("a positive root chord in m");
     r.tip_chord_m = o["tip_chord_m"].positive("a positive tip chord in m");
@@ -554,7 +232,7 @@ std::vector<Propeller> read_propellers(const Value& list) {
     p.name = o["name"].non_empty_string("a non-empty name");
     require_unique_name(o["name"], p.name, names, "propeller");
     p.diameter_m = o["diameter_m"].positive("a positive diameter in m");
-    p.position_m = o["position_m"].position();
+    p.position_m = position(o["position_m"]);
     if (o.exactly_one_of({"thrust_coefficient", "open_water"}) == "thrust_coefficient") {
       p.thrust_coefficient = o["thrust_coefficient"].non_negative("a thrust coefficient K_T >= 0");
     } else {
@@ -922,11 +600,10 @@ std::string hull_path_text(const std::string& path, const std::filesystem::path&
 
 Ship parse_ship_text(std::string_view text, const std::string& source,
                      const std::filesystem::path& base_dir, const ShipParseOptions& options) {
-  SyntaxCheck check(text, source);
-  Json::sax_parse(text, &check);
-  const Json json = Json::parse(text);
-
-  const Value root(json, "", source);
+  JsonReadOptions reading;
+  reading.max_depth = kMaxDepth;
+  const JsonDocument document(text, source, reading);
+  const Value root = document.root();
   const Object o =
       root.object({"name", "notes", "water", "hull", "particulars", "mass", "centre_of_gravity",
                    "radii_of_gyration", "rudders", "propellers", "model_constants", "forces"});

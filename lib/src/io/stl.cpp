@@ -9,6 +9,7 @@
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/csv.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
@@ -28,25 +29,6 @@ bool iequals(std::string_view a, std::string_view b) {
     if (lower(a[i]) != lower(b[i])) return false;
   }
   return true;
-}
-
-// Text from a file shown in a message: bounded in length, control and non-ASCII bytes
-// escaped, so that a binary file read as ASCII gives a readable message.
-std::string quote(std::string_view text) {
-  constexpr std::size_t kMaxShown = 60;
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c >= 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (text.size() > kMaxShown) out += "...";
-  return out + "'";
 }
 
 std::string format_float(double v) {
@@ -129,7 +111,7 @@ class AsciiParser {
 
   [[noreturn]] void fail(const Token& token, const std::string& expected) const {
     throw InputError(source_, "line " + std::to_string(token.line), expected,
-                     token.end ? "end of file" : quote(line_of(token)));
+                     token.end ? "end of file" : quote_for_message(line_of(token), true));
   }
 
   void expect(const char* keyword, const char* form) {
@@ -143,11 +125,11 @@ class AsciiParser {
     const std::optional<double> value = parse_number(token.text);
     if (!value) {
       throw InputError(source_, "line " + std::to_string(token.line),
-                       std::string("a number in ") + form, quote(token.text));
+                       std::string("a number in ") + form, quote_for_message(token.text, true));
     }
     if (must_be_finite && !std::isfinite(*value)) {
       throw InputError(source_, "line " + std::to_string(token.line), "finite vertex coordinates",
-                       quote(token.text));
+                       quote_for_message(token.text, true));
     }
     return *value;
   }

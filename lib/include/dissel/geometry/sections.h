@@ -36,11 +36,35 @@ inline constexpr int kKeepSectionPoints = 0;
 // typo or a fuzzer, not a hull (the 5415 offsets give 54 x 25), and would take gigabytes.
 inline constexpr std::size_t kMaxLoftGridPoints = 1'000'000;
 
+// How a half-section runs between its points when it is resampled by girth.
+enum class SectionCurve {
+  // Straight lines: the half-section is the polygon through its points, and the girth
+  // points are spaced evenly along it (a corner between them is cut).
+  kStraight,
+  // A smooth curve through the points (what a lines plan means by its offsets), with its
+  // true corners kept. Between corners (the keel point, the deck edge and both ends of
+  // every run of points at one z, e.g. the flat of keel at (hb(zmin), zmin)) y and z are
+  // each interpolated by a monotone piecewise cubic (Fritsch-Carlson / PCHIP slopes,
+  // one-sided three-point slopes at the corners) in the chord length along the points:
+  // it passes through every point, adds no wiggle (z never decreases, y does not
+  // overshoot the points on either side, so a straight run stays straight) and turns
+  // where the points turn. The girth points are then spread over the stretches between
+  // corners in proportion to their girth (every corner is a girth point when there are
+  // enough of them), evenly in girth within each stretch, and each point between corners
+  // is moved off the curve, along the normal, so that the polygon holds the same area as
+  // the curve on either side of it (by at most the sagitta of its chords; 2/3 of it on a
+  // circle): an inscribed polygon would lose the sagitta of every chord (c^3 / 12R per
+  // chord of length c on radius R), which on a round bilge at 25 points is about 0.2 % of
+  // the section. A straight section (a box) is lofted exactly; kKeepSectionPoints ignores
+  // the curve.
+  kSmooth,
+};
+
 // Builds the closed hull surface through the stations, which must have strictly
 // increasing x (at least two of them).
 //
-// Each half-section is first resampled to `girth_points` points (>= 2) evenly spaced in
-// normalised girth, the arc length from the keel to the deck edge, so that consecutive
+// Each half-section is first resampled to `girth_points` points (>= 2) along its girth,
+// the arc length from the keel to the deck edge, by `curve` (above), so that consecutive
 // stations are joined point for point even when their tables differ. The port side
 // (y >= 0) and its mirror, the starboard side, are then grids of quads (two triangles
 // each) between consecutive stations; the keel points are shared by both sides, and a
@@ -56,12 +80,23 @@ inline constexpr std::size_t kMaxLoftGridPoints = 1'000'000;
 // touch), for more than kMaxLoftGridPoints grid points; and InputError(source, ...) from
 // validate_and_orient for what these checks miss.
 TriangleMesh loft_sections(const std::vector<Section>& sections, int girth_points,
-                           const std::string& source);
+                           const std::string& source, SectionCurve curve = SectionCurve::kStraight);
 
-// The half-section resampled to `points` points evenly spaced in girth (first and last
-// points kept exactly), for a section that satisfies the rules above. Throws
-// std::invalid_argument (a programming error) for fewer than two points in or out.
+// The half-section resampled to `points` points evenly spaced in girth along its polygon
+// (first and last points kept exactly), for a section that satisfies the rules above.
+// Throws std::invalid_argument (a programming error) for fewer than two points in or out.
 std::vector<Eigen::Vector2d> resample_by_girth(const std::vector<Eigen::Vector2d>& half_section,
                                                int points);
+
+// The half-section resampled to `points` points along its smooth curve, as
+// SectionCurve::kSmooth describes: the keel point, the deck edge and (given at least one
+// more point than there are stretches between corners) every corner kept exactly, the
+// points between them placed for equal area. Where that placement would break the rules
+// above (a point pushed across its neighbour's z, or onto the centre plane), the points
+// are left on the curve; where the curve itself would (rounding on a degenerate section),
+// the polygon is resampled with resample_by_girth. Throws std::invalid_argument for fewer
+// than two points in or out.
+std::vector<Eigen::Vector2d> resample_smooth(const std::vector<Eigen::Vector2d>& half_section,
+                                             int points);
 
 }  // namespace dissel

@@ -48,8 +48,13 @@ OffsetsTable read_offsets_csv(const std::string& path);
 // Sections are named "line L (x = X m)" for messages.
 std::vector<Section> sections_from_offsets(const OffsetsTable& table);
 
-// loft_sections(sections_from_offsets(table), girth_points, table.source): a closed,
-// outward hull mesh, or an InputError naming the station (by its line) or the mesh fault.
-TriangleMesh mesh_from_offsets(const OffsetsTable& table, int girth_points);
+// loft_sections(sections_from_offsets(table), girth_points, table.source, curve): a
+// closed, outward hull mesh, or an InputError naming the station (by its line) or the
+// mesh fault. The offsets are points on the smooth lines of the hull, so by default the
+// sections are lofted as smooth curves through them (SectionCurve::kSmooth: a round
+// bilge sampled at waterlines 0.25-0.5 m apart is not cut by chords), keeping the flat of
+// keel, steps and deck edge as corners; SectionCurve::kStraight lofts the polygons.
+TriangleMesh mesh_from_offsets(const OffsetsTable& table, int girth_points,
+                               SectionCurve curve = SectionCurve::kSmooth);
 
 }  // namespace dissel
