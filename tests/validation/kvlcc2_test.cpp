@@ -76,3 +76,57 @@ TEST(Kvlcc2, SelfPropelledStraightRunHoldsCourseSpeedAndAttitude) {
 
 }  // namespace
 }  // namespace dissel
+
+namespace dissel {
+namespace {
+
+TEST(Kvlcc2, ZigzagReversesTheRudderExactlyAtTheCheckHeading) {
+  const SimulationModel model = kvlcc2();
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.duration_s = 150.0;
+  setup.output_interval_s = 0.05;
+  setup.integrator.time_step_s = 0.05;
+  const double check = 10 * kDeg;
+  const ManoeuvreRun run = run_zigzag(model, model.parameters, setup, 10 * kDeg, check);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  const double psi0 = run.result.records.front().state(kYaw);
+  int reversals = 0;
+  for (std::size_t i = 1; i < run.result.records.size(); ++i) {
+    const auto& a = run.result.records[i - 1];
+    const auto& b = run.result.records[i];
+    if (a.rudder_order_rad * b.rudder_order_rad < 0) {
+      ++reversals;
+      // The order flips on the first step whose heading change passes the check value.
+      EXPECT_NEAR(std::abs(a.state(kYaw) - psi0), check, 0.01 * check) << "t = " << a.time_s;
+    }
+  }
+  EXPECT_GE(reversals, 4);
+  const ZigzagMeasures m =
+      zigzag_measures(track_samples(run.result), run.execute_time_s, 10 * kDeg, check, "kvlcc2");
+  ASSERT_TRUE(m.first_overshoot_rad && m.second_overshoot_rad);
+  EXPECT_GT(*m.first_overshoot_rad, 0.0);
+  EXPECT_GT(*m.second_overshoot_rad, *m.first_overshoot_rad);  // a course-unstable tanker
+}
+
+TEST(Kvlcc2, AdaptiveAndFixedStepIntegratorsAgree) {
+  const SimulationModel model = kvlcc2();
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.duration_s = 60.0;
+  setup.integrator.time_step_s = 0.02;
+  const ManoeuvreRun rk4 = run_turning(model, model.parameters, setup, 35 * kDeg);
+  setup.integrator.method = "dopri5";
+  setup.integrator.relative_tolerance = 1e-8;
+  setup.integrator.absolute_tolerance = 1e-8;
+  const ManoeuvreRun dp = run_turning(model, model.parameters, setup, 35 * kDeg);
+  ASSERT_TRUE(rk4.result.completed && dp.result.completed);
+  ASSERT_EQ(rk4.result.records.size(), dp.result.records.size());
+  const StateVector<double> d = rk4.result.records.back().state - dp.result.records.back().state;
+  EXPECT_LT(std::hypot(d(kX), d(kY)), 1e-3) << "track difference after 70 s";
+  EXPECT_LT(std::abs(d(kYaw)), 1e-5);
+  EXPECT_LT(dp.result.rhs_evaluations, rk4.result.rhs_evaluations);
+}
+
+}  // namespace
+}  // namespace dissel
