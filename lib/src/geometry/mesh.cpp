@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
@@ -79,12 +80,6 @@ bool cell_of(const Eigen::Vector3d& p, double tolerance, CellKey& key) {
 
 // ---------------------------------------------------------------------------------------
 // Messages
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 std::string format_point(const Eigen::Vector3d& p) {
   return "(" + format_number(p.x()) + ", " + format_number(p.y()) + ", " + format_number(p.z()) +

@@ -9,17 +9,12 @@
 #include <utility>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
 
 constexpr int kMaxGirthPoints = 100'000;
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 std::string point_text(const std::vector<Eigen::Vector2d>& points, std::size_t j) {
   return "point " + std::to_string(j) + " (y = " + format_number(points[j].x()) +

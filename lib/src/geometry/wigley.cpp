@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 #include "dissel/geometry/sections.h"
 
 namespace dissel {
@@ -15,12 +16,6 @@ namespace {
 const char* const kSource = "Wigley parameters";
 // More levels than this is a mistake, not a refinement (loft_sections caps the grid too).
 constexpr int kMaxLevels = 100'000;
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 void require_positive(double value, const char* field, const char* what) {
   if (!(std::isfinite(value) && value > 0.0)) {

@@ -5,15 +5,10 @@
 #include <string>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 void require(bool ok, const char* field, const char* expected, double found) {
   if (!ok) throw InputError("ITTC-1957 friction resistance", field, expected, format_number(found));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 const char* const kSource = "Michell wave resistance";
 // Finer grids than this are a mistake, not a refinement (the cost is x * z * lambda).
 constexpr int kMaxPoints = 1'000'000;
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 void require_positive(double value, const char* field) {
   if (!(std::isfinite(value) && value > 0.0)) {

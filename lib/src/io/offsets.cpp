@@ -15,12 +15,6 @@ namespace {
 
 constexpr std::string_view kWaterlinePrefix = "hb_z";
 
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 std::string cell_location(int line, const std::string& column) {
   return "line " + std::to_string(line) + ", column " + column;
 }

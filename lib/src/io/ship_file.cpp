@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 #include "dissel/geometry/wigley.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/json_reader.h"
@@ -33,12 +34,6 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 // (which recurses) safe on hostile input.
 constexpr int kMaxDepth = 64;
 constexpr int kMaxCount = 100'000;  // stations, waterlines, girth points
-
-std::string format_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 // A position [x, y, z] in the hull frame.
 Eigen::Vector3d position(const Value& v) {

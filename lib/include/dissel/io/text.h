@@ -22,4 +22,7 @@ std::string quote_for_message(std::string_view text, bool escape_non_ascii = fal
 // an offset past the end is taken as the end).
 std::string line_and_column(std::string_view text, std::size_t offset);
 
+// A number as messages show it: up to 9 significant digits ("%.9g").
+std::string format_number(double v);
+
 }  // namespace dissel
