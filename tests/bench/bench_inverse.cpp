@@ -3,7 +3,8 @@
 //  - the KVLCC2 Froude-scaled to full scale (MMG hull model, linear restoring), a 20/20 zigzag;
 //  - the 5514 as its ship file is (data/ships/5514.json: the potential-flow hull "dissel",
 //    body-exact hydrostatics on the offsets hull at every right-hand-side evaluation), a
-//    smooth random 10 deg history; with the defaults, and with the levers of docs/inverse.md.
+//    smooth random 10 deg history; with the defaults, on one thread, and without the stall
+//    rule (docs/inverse.md, Speed).
 // The counters give the work: Jacobian and residual passes over the whole track (segment
 // propagations divided by the segments), right-hand-side evaluations with and without Jets.
 // Run: build-inv/bin/bench_inverse --benchmark_filter=Kvlcc2 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -51,7 +52,7 @@ void BM_InvertKvlcc2Zigzag600s(benchmark::State& state) {
       test::zigzag_run(model, test::kKvlcc2SpeedMs, 20, 20, 600, 1.0, 10), 0.5, 3, 20.0, 7);
   invert(state, model, c, test::kKvlcc2SpeedMs);
 }
-BENCHMARK(BM_InvertKvlcc2Zigzag600s)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_InvertKvlcc2Zigzag600s)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
 const SimulationModel& model5514() {
   static const SimulationModel model =
@@ -65,26 +66,27 @@ const test::RoundTripCase& case5514() {
   return c;
 }
 
+// The defaults: RK4 step bound 1/|lambda|max (one step per 1 s fix here), the stall rule
+// (chi^2 gain below 1 over three iterations), the linearised discrepancy search, all cores.
 void BM_Invert5514Smooth600s(benchmark::State& state) { invert(state, model5514(), case5514(), kSpeed5514); }
-BENCHMARK(BM_Invert5514Smooth600s)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
+BENCHMARK(BM_Invert5514Smooth600s)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
-// The same with the levers that change the answer a little (docs/inverse.md, Speed): one RK4
-// step per fix (1 s instead of 0.56 s), and additionally a relative function tolerance of
-// 1e-5 instead of 1e-8 and two threads.
-void BM_Invert5514Smooth600sStep1(benchmark::State& state) {
+// The same on one thread (the CPU cost of the defaults).
+void BM_Invert5514Smooth600sOneThread(benchmark::State& state) {
   InverseOptions o;
-  o.time_step_s = 1.0;
+  o.num_threads = 1;
   invert(state, model5514(), case5514(), kSpeed5514, o);
 }
-BENCHMARK(BM_Invert5514Smooth600sStep1)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
-void BM_Invert5514Smooth600sStep1Tol1e5Threads2(benchmark::State& state) {
+BENCHMARK(BM_Invert5514Smooth600sOneThread)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
+
+// Without the stall rule: each solve runs to Ceres' relative tolerance of 1e-8 (what the
+// stall rule saves, and how little the answer moves).
+void BM_Invert5514Smooth600sNoStall(benchmark::State& state) {
   InverseOptions o;
-  o.time_step_s = 1.0;
-  o.function_tolerance = 1e-5;
-  o.num_threads = 2;
+  o.stall_chi2 = 0;
   invert(state, model5514(), case5514(), kSpeed5514, o);
 }
-BENCHMARK(BM_Invert5514Smooth600sStep1Tol1e5Threads2)
+BENCHMARK(BM_Invert5514Smooth600sNoStall)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->MeasureProcessCPUTime()

@@ -88,6 +88,25 @@ TEST(InverseInput, FunctionToleranceOutsideZeroToOne) {
   }
 }
 
+TEST(InverseInput, StallChi2AndThreadsOutOfRange) {
+  const SimulationModel model = build_simulation_model(test::kvlcc2_full_scale());
+  const Track t = parse_track_csv(straight_csv(60, test::kKvlcc2SpeedMs), "track.csv");
+  for (int which = 0; which < 3; ++which) {
+    InverseOptions o;
+    o.approach_speed_m_s = test::kKvlcc2SpeedMs;
+    o.noise_m = 0.5;
+    if (which == 0) o.stall_chi2 = -0.5;
+    if (which == 1) o.stall_chi2 = std::nan("");
+    if (which == 2) o.num_threads = -1;
+    try {
+      invert_track(model, model.parameters, t, o);
+      FAIL() << "no error for case " << which;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location(), which < 2 ? "stall_chi2" : "num_threads") << e.what();
+    }
+  }
+}
+
 TEST(InverseInput, NoiseEstimatedFromTheTrack) {
   // A straight run with 0.5 m noise: the third-difference estimate comes back near 0.5 m.
   test::RoundTripCase c;

@@ -36,10 +36,8 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
   InverseOptions o;
   o.approach_speed_m_s = kSpeed;
   o.noise_m = kNoise;
-  // The smoothing weight the discrepancy search picks for this track (1647 /rad, measured),
-  // given here so that one solve runs instead of four (the search itself is exercised by
-  // inverse_roundtrip_test on the KVLCC2).
-  o.smoothing_weight = 1650.0;
+  // The discrepancy search with its defaults: on this ship the first weight (100 /rad) leaves
+  // the fit below the noise, so the linearised prediction of the weight has to work.
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
   // The last 20 s are left out of the comparison: the rudder there has barely acted on any
   // fix (docs/inverse.md, limits).
@@ -55,6 +53,10 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
             << r.rhs_evaluations << " without\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
   EXPECT_TRUE(r.converged) << r.termination;
+  // The search ends within the 5 % band of the discrepancy principle, in at most three solves
+  // (the first, and the one at the predicted weight; measured: 2).
+  EXPECT_EQ(r.smoothing_choice, "discrepancy principle");
+  EXPECT_LE(r.solves, 3);
   EXPECT_TRUE(r.status == "ok" || r.status == "poorly_determined") << r.status;
   // Measured 2.34 deg (docs/inverse.md) for a history of 5.3 deg RMS; the bound keeps a margin
   // and stays well below the size of the history itself.

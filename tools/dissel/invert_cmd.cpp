@@ -32,7 +32,8 @@ struct InvertOptions {
   std::optional<double> speed_kn, speed_m_s, propeller_rps, noise_m, knot_spacing_s, segment_s, time_step_s,
       smoothing_weight;
   double heading_noise_deg = 1.0, speed_noise_m_s = 0.05;
-  int threads = 1;
+  double function_tolerance = 1e-8, stall_chi2 = 1.0;
+  int threads = 0;
   bool json = false;
 };
 
@@ -98,6 +99,8 @@ Json summary_json(const InvertOptions& o, const Ship& ship, const InverseResult&
               {"rms_track_error_m", finite_or_zero(r.rms_track_error_m)},
               {"rms_track_error_all_fixes_m", finite_or_zero(r.rms_all_fixes_m)},
               {"max_track_error_m", finite_or_zero(r.max_track_error_m)},
+              {"rms_single_shooting_m",
+               std::isfinite(r.rms_single_shooting_m) ? Json(r.rms_single_shooting_m) : Json(nullptr)},
               {"outliers", r.outliers},
               {"noise_m", r.noise_m},
               {"noise_estimated", r.noise_estimated},
@@ -133,7 +136,14 @@ int run(const InvertOptions& o) {
   if (!(speed > 0.0 && std::isfinite(speed)))
     throw InputError("command line", o.speed_m_s ? "--speed-m-s" : "--speed-kn", "a positive speed",
                      csv_number(speed));
-  if (!(o.threads >= 1)) throw InputError("command line", "--threads", "at least 1", std::to_string(o.threads));
+  if (!(o.threads >= 0))
+    throw InputError("command line", "--threads", "0 (all cores) or a positive count", std::to_string(o.threads));
+  if (!(o.function_tolerance > 0 && o.function_tolerance < 1))
+    throw InputError("command line", "--function-tolerance", "a relative tolerance in (0, 1)",
+                     csv_number(o.function_tolerance));
+  if (!(o.stall_chi2 >= 0))
+    throw InputError("command line", "--stall-chi2", "a chi-square gain >= 0 (0 turns the rule off)",
+                     csv_number(o.stall_chi2));
   if (!(o.heading_noise_deg > 0))
     throw InputError("command line", "--heading-noise-deg", "a positive noise", csv_number(o.heading_noise_deg));
   if (!(o.speed_noise_m_s > 0))
@@ -153,6 +163,8 @@ int run(const InvertOptions& o) {
   io.heading_noise_rad = o.heading_noise_deg * kDeg;
   io.speed_noise_m_s = o.speed_noise_m_s;
   io.num_threads = o.threads;
+  io.function_tolerance = o.function_tolerance;
+  io.stall_chi2 = o.stall_chi2;
   const InverseResult r = invert_track(model, model.parameters, track, io);
 
   std::error_code ec;
@@ -210,7 +222,12 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
                   "Weight of the rudder's second differences [1/rad] (default: discrepancy principle)");
   sub->add_option("--heading-noise-deg", o->heading_noise_deg, "Heading noise when the track has heading_deg [deg]");
   sub->add_option("--speed-noise-m-s", o->speed_noise_m_s, "Speed noise when the track has speed_m_s [m/s]");
-  sub->add_option("--threads", o->threads, "Threads for Ceres (default 1)");
+  sub->add_option("--threads", o->threads, "Threads for Ceres (default 0: all cores)");
+  sub->add_option("--function-tolerance", o->function_tolerance,
+                  "Ceres' relative function tolerance per solve (default 1e-8)");
+  sub->add_option("--stall-chi2", o->stall_chi2,
+                  "Stop a solve when three successive iterations lower chi^2 by less than this in all "
+                  "(default 1; 0: off)");
   sub->add_option("--out", o->out_dir, "Folder for rudder.csv, track.csv, residuals.csv, summary.json")->required();
   sub->add_flag("--json", o->json, "Print the summary as JSON");
   actions.emplace_back(sub, [o]() { return run(*o); });

@@ -5,14 +5,17 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "dissel/core/error.h"
 #include "dissel/dynamics/rhs.h"
@@ -304,6 +307,80 @@ struct PriorCost {
   }
 };
 
+// A statistical stopping rule: a solve ends when its last three successful iterations together
+// lowered chi^2 (twice Ceres' cost) by less than `chi2` (InverseOptions::stall_chi2, default
+// 1). LM creeps in this problem's tail (gains of 0.01-0.5 in chi^2 per iteration over tens of
+// iterations, with trust-region ratios of 0.1-0.9, docs/inverse.md): what is left is of the
+// order of chi2, so the fit is within about one standard deviation of the optimum in the
+// posterior metric, along the poorly determined directions the creep follows.
+class StallCallback : public ceres::IterationCallback {
+ public:
+  explicit StallCallback(double chi2) : chi2_(chi2) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (chi2_ <= 0 || it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    gains_[n_++ % 3] = 2.0 * it.cost_change;
+    if (n_ >= 3 && gains_[0] + gains_[1] + gains_[2] < chi2_) {
+      stalled_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  void reset() { n_ = 0, stalled_ = false; }
+  bool stalled() const { return stalled_; }
+
+ private:
+  double chi2_;
+  double gains_[3] = {0, 0, 0};
+  int n_ = 0;
+  bool stalled_ = false;
+};
+
+// The fit linearised at a solution, for the discrepancy principle's weight: the rows of the
+// segments (fixes and continuity) and of the other terms (rate penalty, prior) as Gauss-Newton
+// normal equations, the smoothness rows at the weight of that solution separately (they scale
+// with the weight), and the position rows of the fixes used for the discrepancy.
+struct LinearisedFit {
+  Eigen::SparseMatrix<double> h_fixed, h_smooth;  // J^T J
+  Eigen::VectorXd g_fixed, g_smooth;              // J^T r
+  Eigen::SparseMatrix<double, Eigen::RowMajor> j_pos;
+  Eigen::VectorXd r_pos;
+  double weight = 0;  // of the smoothness rows above
+};
+
+Eigen::SparseMatrix<double, Eigen::RowMajor> to_eigen(const ceres::CRSMatrix& m) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> out(m.num_rows, m.num_cols);
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(m.values.size());
+  for (int r = 0; r < m.num_rows; ++r)
+    for (int k = m.rows[std::size_t(r)]; k < m.rows[std::size_t(r) + 1]; ++k)
+      t.emplace_back(r, m.cols[std::size_t(k)], m.values[std::size_t(k)]);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+// The parameter step of the linearised fit at smoothing weight w (Gauss-Newton, bounds left
+// out) and the RMS per axis of the predicted position residuals [in units of sigma].
+struct LinearisedPrediction {
+  Eigen::VectorXd step;
+  double rms = 0;
+  bool ok = false;
+};
+LinearisedPrediction predict(const LinearisedFit& f, double w) {
+  const double c2 = (w / f.weight) * (w / f.weight);
+  Eigen::SparseMatrix<double> h = f.h_fixed + c2 * f.h_smooth;
+  // A whisper of Levenberg damping keeps the factorisation defined where a direction is flat.
+  for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+  LinearisedPrediction out;
+  if (ldlt.info() != Eigen::Success) return out;
+  out.step = ldlt.solve(-(f.g_fixed + c2 * f.g_smooth));
+  if (ldlt.info() != Eigen::Success || !out.step.allFinite()) return out;
+  const Eigen::VectorXd r = f.r_pos + f.j_pos * out.step;
+  out.rms = r.size() > 0 ? std::sqrt(r.squaredNorm() / double(r.size())) : 0.0;
+  out.ok = true;
+  return out;
+}
+
 // ---- Local polynomial fits for the quasi-steady method.
 
 // Derivatives 0..2 at t[i] of a weighted cubic fit to v over |t - t_i| <= w (tricube).
@@ -456,12 +533,16 @@ std::vector<ActiveLimit> find_active_limits(const RudderKnots& r, double max_ang
 
 std::string fmt(double v) { return format_number(v); }
 
+int threads_of(const InverseOptions& o) {
+  return o.num_threads > 0 ? o.num_threads : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 struct Setup {
   double rps = 0;
   bool rps_solved = false;
   double sigma = 0;
   bool sigma_estimated = false;
-  double spacing = 0, segment = 0, step = 0, yaw_tc = 0, fast_tc = 0;
+  double spacing = 0, segment = 0, step = 0, yaw_tc = 0, fast_tc = 0, unstable_rate = 0;
   double max_angle = 0, max_rate = 0;
   double dt_median = 0;
 };
@@ -474,6 +555,12 @@ Setup make_setup(const SimulationModel& model, const ModelParameters<double>& pa
     throw InputError(model.ship.source_file, "/rudders", "a ship with a rudder to invert for", "none");
   if (!(o.approach_speed_m_s > 0.0 && std::isfinite(o.approach_speed_m_s)))
     throw InputError("command line", "--speed-m-s", "a positive approach speed", fmt(o.approach_speed_m_s));
+  if (!(o.stall_chi2 >= 0.0 && std::isfinite(o.stall_chi2)))
+    throw InputError("inverse options", "stall_chi2", "a chi-square gain >= 0 (0 turns the rule off)",
+                     fmt(o.stall_chi2));
+  if (o.num_threads < 0)
+    throw InputError("inverse options", "num_threads", "0 (all cores) or a positive count",
+                     std::to_string(o.num_threads));
   if (!(o.function_tolerance > 0.0 && o.function_tolerance < 1.0))
     throw InputError("inverse options", "function_tolerance", "a relative tolerance in (0, 1)",
                      fmt(o.function_tolerance));
@@ -526,12 +613,15 @@ Setup make_setup(const SimulationModel& model, const ModelParameters<double>& pa
   }
   const LinearisedScales ls = linearised_scales(model, params, v, s.rps);
   s.yaw_tc = ls.yaw_time_constant_s;
+  s.unstable_rate = ls.unstable_rate_1_s;
   s.fast_tc = ls.fast_time_constant_s;
   if (o.time_step_s) {
     if (!(*o.time_step_s > 0)) throw InputError("command line", "--time-step-s", "a positive step", fmt(*o.time_step_s));
     s.step = *o.time_step_s;
   } else {
-    s.step = std::min(s.dt_median, 0.5 / std::max(ls.fastest_rate_1_s, 1e-6));
+    // RK4 with h |lambda|max <= 1: the fastest mode (heave and pitch, which a horizontal
+    // track barely excites) is damped within 1.3 % per step, the sway-yaw modes to 1e-6.
+    s.step = std::min(s.dt_median, 1.0 / std::max(ls.fastest_rate_1_s, 1e-6));
   }
   if (o.knot_spacing_s) {
     if (!(*o.knot_spacing_s > 0))
@@ -555,11 +645,49 @@ Setup make_setup(const SimulationModel& model, const ModelParameters<double>& pa
   return s;
 }
 
+// A restart of the re-simulation: from this fix on, the track is propagated from this state.
+struct Restart {
+  int fix = 0;
+  StateVector<double> state;
+};
+
+// The model's track at the fixes under the rudder history r, propagated from each restart to
+// the next one (one restart: a single shooting over the whole track).
+bool resimulate(const SimulationModel& model, const ModelParameters<double>& params, const Track& track,
+                const Setup& s, const std::vector<Restart>& restarts, const RudderKnots& r,
+                std::vector<StateVector<double>>& states) {
+  const std::size_t n = track.size();
+  states.assign(n, StateVector<double>::Zero());
+  for (std::size_t g = 0; g < restarts.size(); ++g) {
+    const std::size_t a = std::size_t(restarts[g].fix);
+    const std::size_t b = g + 1 < restarts.size() ? std::size_t(restarts[g + 1].fix) : n - 1;
+    std::vector<double> times(track.time_s.begin() + long(a), track.time_s.begin() + long(b) + 1);
+    SegmentPropagation prop;
+    if (!propagate_segment(model, params, s.rps, times, s.step, restarts[g].state, r, 0, int(r.angle_rad.size()),
+                           false, prop))
+      return false;
+    const std::size_t last = g + 1 < restarts.size() ? b : b + 1;  // the next restart owns fix b
+    for (std::size_t i = a; i < last; ++i) states[i] = prop.states[i - a];
+  }
+  return true;
+}
+
+// RMS 2-D miss of the states against the fixes, over the fixes within 5 sigma.
+double rms_within(const Track& track, const std::vector<StateVector<double>>& states, double sigma) {
+  double sum = 0;
+  int in = 0;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const double e = std::hypot(states[i](kX) - track.x_m[i], states[i](kY) - track.y_m[i]);
+    if (e <= 5 * sigma) sum += e * e, ++in;
+  }
+  return in > 0 ? std::sqrt(sum / in) : 0.0;
+}
+
 void fill_resimulation(const SimulationModel& model, const ModelParameters<double>& params, const Track& track,
-                       const Setup& s, const StateVector<double>& x0, const RudderKnots& r, InverseResult& out) {
+                       const Setup& s, const std::vector<Restart>& restarts, const RudderKnots& r,
+                       InverseResult& out) {
   SegmentPropagation prop;
-  const bool ok = propagate_segment(model, params, s.rps, track.time_s, s.step, x0, r, 0,
-                                    int(r.angle_rad.size()), false, prop);
+  const bool ok = resimulate(model, params, track, s, restarts, r, prop.states);
   const std::size_t n = track.size();
   out.sim_x_m.assign(n, 0.0);
   out.sim_y_m = out.sim_heading_rad = out.sim_u_m_s = out.sim_v_m_s = out.sim_r_rad_s = out.sim_roll_rad =
@@ -651,6 +779,7 @@ LinearisedScales linearised_scales(const SimulationModel& model, const ModelPara
   const Eigen::Vector2cd e2 = Eigen::EigenSolver<Eigen::Matrix2d>(sy, false).eigenvalues();
   // The slower of the two sway-yaw time constants; a course-unstable ship (a root near or
   // right of zero) gets the faster one's ten times, and a ship without sway-yaw damping L/V.
+  out.unstable_rate_1_s = std::max({0.0, e2(0).real(), e2(1).real()});
   const double r1 = std::abs(e2(0).real()), r2 = std::abs(e2(1).real());
   const double slow = std::min(r1, r2), fast = std::max(r1, r2);
   const double lv = model.ship.particulars.length_pp_m / speed_m_s;
@@ -807,7 +936,8 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     for (int k = 0; k < nk; ++k)
       knots.angle_rad[std::size_t(k)] =
           std::clamp(interpolate_at(track.time_s, qs, t0 + k * spacing), -s.max_angle, s.max_angle);
-    fill_resimulation(model, params, track, s, state_from_track(0), knots, out);
+    fill_resimulation(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, out);
+    out.rms_single_shooting_m = out.rms_track_error_m;
   } else {
     // ---- Least squares with multiple shooting.
     ProblemData d;
@@ -861,24 +991,25 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(po);
+    std::vector<ceres::ResidualBlockId> seg_ids, smooth_ids, other_ids;
     double weight = o.smoothing_weight.value_or(100.0);
     for (std::size_t g = 0; g < d.segments.size(); ++g) {
       const Segment& seg = d.segments[g];
       std::vector<double*> blocks{states[g].data()};
       for (int k = 0; k < seg.knots; ++k) blocks.push_back(&knots.angle_rad[std::size_t(seg.first_knot + k)]);
       if (!seg.last) blocks.push_back(states[g + 1].data());
-      problem.AddResidualBlock(new SegmentCost(d, int(g)), nullptr, blocks);
+      seg_ids.push_back(problem.AddResidualBlock(new SegmentCost(d, int(g)), nullptr, blocks));
     }
     for (int k = 1; k + 1 < nk; ++k)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessCost, 1, 1, 1, 1>(new SmoothnessCost{&weight}),
-                               nullptr, &knots.angle_rad[std::size_t(k - 1)], &knots.angle_rad[std::size_t(k)],
-                               &knots.angle_rad[std::size_t(k + 1)]);
+      smooth_ids.push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<SmoothnessCost, 1, 1, 1, 1>(new SmoothnessCost{&weight}), nullptr, &knots.angle_rad[std::size_t(k - 1)], &knots.angle_rad[std::size_t(k)],
+          &knots.angle_rad[std::size_t(k + 1)]));
     if (s.max_rate > 0) {
       const double step_limit = s.max_rate * spacing;
       for (int k = 0; k + 1 < nk; ++k)
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RateCost, 1, 1, 1>(
-                                     new RateCost{step_limit, 1.0 / (2e-2 * step_limit)}),
-                                 nullptr, &knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k + 1)]);
+        other_ids.push_back(problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<RateCost, 1, 1, 1>(new RateCost{step_limit, 1.0 / (2e-2 * step_limit)}),
+            nullptr, &knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k + 1)]));
     }
     for (int k = 0; k < nk; ++k) {
       problem.SetParameterLowerBound(&knots.angle_rad[std::size_t(k)], 0, -s.max_angle);
@@ -902,7 +1033,8 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       prior->mean(kU) = v, prior->inv_sigma(kU) = 1.0 / (0.2 * v);
       prior->mean(kV) = 0, prior->inv_sigma(kV) = 1.0 / (0.2 * v);
       prior->inv_sigma(kR) = 1.0 / (0.5 * v / lpp);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, kNs, kNs>(prior), nullptr, states[0].data());
+      other_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, kNs, kNs>(prior),
+                                                   nullptr, states[0].data()));
     }
 
     ceres::Solver::Options so;
@@ -910,7 +1042,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = o.max_iterations;
-    so.num_threads = std::max(1, o.num_threads);
+    so.num_threads = threads_of(o);
     so.function_tolerance = o.function_tolerance;
     so.gradient_tolerance = 1e-12;
     so.parameter_tolerance = 1e-8;
@@ -956,15 +1088,19 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       for (std::size_t g = 0; g < states.size(); ++g)
         std::copy(v2.begin() + nk + long(g * kNs), v2.begin() + nk + long((g + 1) * kNs), states[g].data());
     };
+    StallCallback stall(o.stall_chi2);
+    so.callbacks.push_back(&stall);
     ceres::Solver::Summary last_summary;
     auto solve = [&](double w) {
       weight = w;
       ceres::Solver::Summary summary;
+      stall.reset();
       ceres::Solve(so, &problem, &summary);
       ++out.solves;
       out.iterations += int(summary.iterations.size()) - 1;
       last_summary = summary;
-      return discrepancy();
+      const double dd = discrepancy();
+      return dd;
     };
     struct Trial {
       double w, dis;
@@ -977,68 +1113,149 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       trials.push_back({w, dis, snapshot(), last_summary});
       return dis;
     };
+
+    // The fit linearised at the current parameters (one Jacobian pass, usually answered by
+    // the segments' cache: the solve has just evaluated this point).
+    const int threads = threads_of(o);
+    std::vector<double*> parameter_order;
+    for (int k = 0; k < nk; ++k) parameter_order.push_back(&knots.angle_rad[std::size_t(k)]);
+    for (auto& st : states) parameter_order.push_back(st.data());
+    auto evaluate = [&](const std::vector<ceres::ResidualBlockId>& ids, std::vector<double>* r,
+                        Eigen::SparseMatrix<double, Eigen::RowMajor>* j) {
+      ceres::Problem::EvaluateOptions eo;
+      eo.parameter_blocks = parameter_order;
+      eo.residual_blocks = ids;
+      eo.num_threads = threads;
+      double cost = 0;
+      ceres::CRSMatrix m;
+      problem.Evaluate(eo, &cost, r, nullptr, j ? &m : nullptr);
+      if (j) *j = to_eigen(m);
+      return cost;
+    };
+    const int rpf = residuals_per_fix(track);
+    auto linearise = [&](double w) {
+      LinearisedFit f;
+      f.weight = w;
+      std::vector<double> r_seg, r_other, r_smooth;
+      Eigen::SparseMatrix<double, Eigen::RowMajor> j_seg, j_other, j_smooth;
+      evaluate(seg_ids, &r_seg, &j_seg);
+      evaluate(smooth_ids, &r_smooth, &j_smooth);
+      if (!other_ids.empty()) evaluate(other_ids, &r_other, &j_other);
+      const Eigen::Map<const Eigen::VectorXd> rs(r_seg.data(), long(r_seg.size()));
+      const Eigen::Map<const Eigen::VectorXd> rm(r_smooth.data(), long(r_smooth.size()));
+      f.h_fixed = Eigen::SparseMatrix<double>(j_seg.transpose()) * j_seg;
+      f.g_fixed = j_seg.transpose() * rs;
+      if (!other_ids.empty()) {
+        const Eigen::Map<const Eigen::VectorXd> ro(r_other.data(), long(r_other.size()));
+        f.h_fixed += Eigen::SparseMatrix<double>(j_other.transpose()) * j_other;
+        f.g_fixed += j_other.transpose() * ro;
+      }
+      f.h_smooth = Eigen::SparseMatrix<double>(j_smooth.transpose()) * j_smooth;
+      f.g_smooth = j_smooth.transpose() * rm;
+      // The position rows of the fixes inside Huber's quadratic zone (there the residual is
+      // the plain e / sigma); the outliers stay out, as in the discrepancy itself.
+      std::vector<int> rows;
+      int row = 0;
+      for (const Segment& seg : d.segments) {
+        const int fixes = seg.last_fix - seg.first_fix + (seg.last ? 1 : 0);
+        for (int j = 0; j < fixes; ++j, row += rpf)
+          if (std::hypot(r_seg[std::size_t(row)], r_seg[std::size_t(row) + 1]) < d.huber)
+            rows.push_back(row), rows.push_back(row + 1);
+        if (!seg.last) row += kNs;
+      }
+      f.r_pos.resize(long(rows.size()));
+      std::vector<Eigen::Triplet<double>> t;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        f.r_pos(long(i)) = r_seg[std::size_t(rows[i])];
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(j_seg, rows[i]); it; ++it)
+          t.emplace_back(int(i), int(it.col()), it.value());
+      }
+      f.j_pos.resize(long(rows.size()), j_seg.cols());
+      f.j_pos.setFromTriplets(t.begin(), t.end());
+      return f;
+    };
     std::size_t chosen = 0;
     if (o.smoothing_weight) {
       run(weight);
       out.smoothing_choice = "given";
     } else {
-      // Discrepancy principle (Morozov): the weight at which the fit's residual equals the
-      // stated noise, found by bracketing in log(weight) and regula falsi on log(D / sigma).
+      // Discrepancy principle (Morozov): a weight at which the RMS per axis of the fit's
+      // position residuals is within 5 % of the stated noise, reached from the first weight
+      // (100 /rad) by the least change (so the least smoothing bias when the first fit is
+      // below the noise). After each solve the fit is linearised at its solution
+      // (Gauss-Newton normal equations, bounds left out) and the weight that brings the
+      // linearised discrepancy to the near half of the 5 % band (0.975 sigma from below,
+      // 1.025 sigma from above) is found by bisection in log w, without model runs; the next
+      // solve runs at that weight. The prediction lands within a few tenths of a percent
+      // (docs/inverse.md), so one more solve usually ends the search. Where it finds no such
+      // weight, the weight steps by a decade; once solves bracket the noise, the prediction
+      // is kept inside the bracket (its geometric middle otherwise).
       constexpr double kWMin = 1e-2, kWMax = 1e6;
-      constexpr int kMaxSolves = 9;
+      constexpr int kMaxSolves = 6;
+      auto f = [&](double dd) { return std::log(std::max(dd, 1e-300) / s.sigma); };
       double w = weight;
       double dis = run(w);
-      double w_lo = 0, w_hi = 0, f_lo = 0, f_hi = 0;  // D < sigma at w_lo, D > sigma at w_hi
-      auto f = [&](double dd) { return std::log(std::max(dd, 1e-300) / s.sigma); };
-      if (f(dis) < 0) {
-        w_lo = w, f_lo = f(dis);
-        while (out.solves < kMaxSolves && w < kWMax) {
-          w *= 10;
-          dis = run(w);
-          if (f(dis) >= 0) {
-            w_hi = w, f_hi = f(dis);
-            break;
-          }
-          w_lo = w, f_lo = f(dis);
+      while (out.solves < kMaxSolves && std::abs(dis / s.sigma - 1) > 0.05) {
+        double lo = kWMin, hi = kWMax;  // the largest weight below the noise, the smallest above
+        bool have_lo = false, have_hi = false;
+        for (std::size_t i = 0; i < trials.size(); ++i) {
+          const Trial& tr = trials[i];
+          if (tr.dis < s.sigma && tr.w >= lo) lo = tr.w, have_lo = true;
+          if (tr.dis >= s.sigma && tr.w <= hi) hi = tr.w, have_hi = true;
         }
-      } else {
-        w_hi = w, f_hi = f(dis);
-        while (out.solves < kMaxSolves && w > kWMin) {
-          w /= 10;
-          restore(trials.front().params);  // restart from the smoother fit
-          dis = run(w);
-          if (f(dis) < 0) {
-            w_lo = w, f_lo = f(dis);
-            break;
+        if (!(lo < hi)) break;  // not monotone: keep the closest trial
+        const LinearisedFit lin = linearise(w);
+        const double n_pos = double(lin.r_pos.size());
+        const double rms_now = n_pos > 0 ? std::sqrt(lin.r_pos.squaredNorm() / n_pos) : 0.0;
+        double w_next = 0;
+        const double aim = dis < s.sigma ? 0.975 : 1.025;
+        // D(w) predicted as this solve's discrepancy times the linearised ratio.
+        auto fp = [&](double ww) {
+          const LinearisedPrediction p = predict(lin, ww);
+          return p.ok && rms_now > 0 ? f(dis * p.rms / rms_now / aim) : std::nan("");
+        };
+        double la = std::log(lo), lb = std::log(hi);
+        const double fa = fp(lo), fb = fp(hi);
+        if (std::isfinite(fa) && std::isfinite(fb) && fa < 0 && fb > 0) {
+          for (int it = 0; it < 40 && lb - la > 1e-3; ++it) {
+            const double lm = 0.5 * (la + lb);
+            const double fm = fp(std::exp(lm));
+            if (!std::isfinite(fm)) break;
+            (fm < 0 ? la : lb) = lm;
           }
-          w_hi = w, f_hi = f(dis);
+          w_next = std::exp(0.5 * (la + lb));
         }
-      }
-      if (w_lo > 0 && w_hi > 0) {
-        while (out.solves < kMaxSolves && std::abs(std::exp(std::min(std::abs(f_lo), std::abs(f_hi))) - 1) > 0.05) {
-          const double lw = std::log(w_lo), hw = std::log(w_hi);
-          double m = lw - f_lo * (hw - lw) / (f_hi - f_lo);
-          m = std::clamp(m, lw + 0.1 * (hw - lw), hw - 0.1 * (hw - lw));
-          const double fm = f(run(std::exp(m)));
-          if (fm < 0) {
-            w_lo = std::exp(m), f_lo = fm;
+        if (!(w_next > 0)) {
+          if (have_lo && have_hi) {
+            w_next = std::sqrt(lo * hi);
           } else {
-            w_hi = std::exp(m), f_hi = fm;
+            w_next = std::clamp(dis < s.sigma ? w * 10 : w / 10, kWMin, kWMax);
+            if (w_next == w) break;
           }
         }
+        w = w_next;
+        dis = run(w);
+      }
+      // The last trial when it is within the band, the one closest to the noise otherwise.
+      double best = 1e300;
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        const double e = std::abs(f(trials[i].dis));
+        if (e < best) best = e, chosen = i;
+      }
+      if (std::abs(trials.back().dis / s.sigma - 1) <= 0.05) chosen = trials.size() - 1;
+      bool all_below = true, all_above = true;
+      for (const Trial& tr : trials) (tr.dis < s.sigma ? all_above : all_below) = false;
+      if (std::abs(trials[chosen].dis / s.sigma - 1) <= 0.05) {
         out.smoothing_choice = "discrepancy principle";
-      } else if (w_hi == 0) {
+      } else if (all_below && trials.back().w >= kWMax) {
         out.smoothing_choice = "discrepancy principle: the fit stays below the noise up to the largest weight";
-      } else {
+      } else if (all_above && trials.back().w <= kWMin) {
         out.smoothing_choice = "discrepancy principle: the fit stays above the noise down to the smallest weight";
         out.warnings.push_back("even with the least smoothing the fit's residual (" + fmt(trials.back().dis) +
                                " m per axis) exceeds the stated noise (" + fmt(s.sigma) + " m)");
-      }
-      // The trial whose discrepancy is closest to the noise.
-      double best = 1e300;
-      for (std::size_t i = 0; i < trials.size(); ++i) {
-        const double e = std::abs(std::log(trials[i].dis / s.sigma));
-        if (e < best) best = e, chosen = i;
+      } else {
+        out.smoothing_choice = "discrepancy principle: the closest of " + std::to_string(trials.size()) +
+                               " solves (residual " + fmt(trials[chosen].dis) + " m per axis)";
       }
     }
     restore(trials[chosen].params);
@@ -1074,7 +1291,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     if (o.compute_covariance) {
       ceres::Covariance::Options co;
       co.algorithm_type = ceres::SPARSE_QR;
-      co.num_threads = std::max(1, o.num_threads);
+      co.num_threads = threads_of(o);
       ceres::Covariance cov(co);
       std::vector<std::pair<const double*, const double*>> pairs;
       for (int k = 0; k < nk; ++k) pairs.emplace_back(&knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k)]);
@@ -1094,9 +1311,34 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     out.segment_jacobian_evaluations = d.jacobian_evaluations;
     out.rhs_evaluations = d.rhs;
     out.rhs_jet_evaluations = d.rhs_jet;
-    StateVector<double> x0 = StateVector<double>::Zero();
-    x0.head<kNs>() = states[0];
-    fill_resimulation(model, params, track, s, x0, knots, out);
+    // The fitted track: each segment from its fitted initial state (the joins are within
+    // max_continuity_defect_m). One shooting over the whole track is reported beside it: on a
+    // course-unstable ship its miss grows with the track's length whatever the rudder, since
+    // an open-loop rudder history cannot hold such a ship on a long track.
+    std::vector<Restart> restarts;
+    for (std::size_t g = 0; g < d.segments.size(); ++g) {
+      Restart rs{d.segments[g].first_fix, StateVector<double>::Zero()};
+      rs.state.head<kNs>() = states[g];
+      restarts.push_back(rs);
+    }
+    fill_resimulation(model, params, track, s, restarts, knots, out);
+    std::vector<StateVector<double>> single;
+    if (resimulate(model, params, track, s, {restarts.front()}, knots, single)) {
+      out.rms_single_shooting_m = rms_within(track, single, s.sigma);
+      if (out.rms_single_shooting_m > 2.0 * std::sqrt(2.0) * s.sigma && out.rms_track_error_m <= 2.0 * std::sqrt(2.0) * s.sigma)
+        out.warnings.push_back(
+            "one shooting over the whole track from the fitted initial state misses it by " +
+            fmt(out.rms_single_shooting_m) + " m RMS" +
+            (s.unstable_rate > 0 ? ": the ship is course-unstable here (a sway-yaw root at +" + fmt(s.unstable_rate) +
+                                       " 1/s, doubling in " + fmt(std::log(2.0) / s.unstable_rate) +
+                                       " s), so small differences grow"
+                                 : ", so small differences grow over this track") +
+            "; the fit is judged on the multiple-shooting segments, joined within " +
+            fmt(out.max_continuity_defect_m) + " m");
+    } else {
+      out.rms_single_shooting_m = std::numeric_limits<double>::infinity();
+      out.warnings.push_back("one shooting over the whole track from the fitted initial state diverges");
+    }
   }
 
   // Band and limits.

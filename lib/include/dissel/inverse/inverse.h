@@ -32,9 +32,14 @@ struct InverseOptions {
   double huber_threshold = 3.0;          // in standard deviations
   int max_iterations = 100;              // per Ceres solve
   // Ceres' relative function tolerance: a solve stops when an iteration lowers the cost by
-  // less than this fraction (docs/inverse.md, Speed, for what a looser one saves and costs).
+  // less than this fraction.
   double function_tolerance = 1e-8;
-  int num_threads = 1;
+  // The statistical stopping rule: a solve also stops when its last three successful
+  // iterations together lowered chi^2 by less than this (0: off). What is then left is a
+  // fraction of a standard deviation of the posterior (docs/inverse.md, Speed).
+  double stall_chi2 = 1.0;
+  int num_threads = 0;  // 0: all cores
+
   bool compute_covariance = true;
 };
 
@@ -49,8 +54,9 @@ struct InverseResult {
   std::string method;  // "least-squares" | "quasi-steady"
   // The rudder history at its knots (piecewise linear between them) with the 95 % band.
   std::vector<double> knot_time_s, rudder_rad, rudder_lo_rad, rudder_hi_rad, rudder_sigma_rad;
-  // The re-simulated track at the fix times: one shooting from the fitted initial state
-  // under the fitted rudder history (the model's own answer, not the segments' pieces).
+  // The re-simulated track at the fix times under the fitted rudder history: least squares,
+  // each multiple-shooting segment from its fitted initial state (joined within
+  // max_continuity_defect_m); quasi-steady, one shooting from the track's first state.
   std::vector<double> sim_x_m, sim_y_m, sim_heading_rad, sim_u_m_s, sim_v_m_s, sim_r_rad_s,
       sim_roll_rad, sim_rudder_rad;
   std::vector<double> residual_x_m, residual_y_m;  // re-simulated minus given
@@ -58,6 +64,9 @@ struct InverseResult {
   double rms_track_error_m = 0;    // re-simulated, over the fixes that are not outliers
   double rms_all_fixes_m = 0;      // re-simulated, every fix
   double max_track_error_m = 0;
+  // One shooting over the whole track from the fitted initial state, RMS over the fixes within
+  // 5 sigma: on a course-unstable ship it grows with the track's length (a warning says so).
+  double rms_single_shooting_m = 0;
   int outliers = 0;
   double noise_m = 0;
   bool noise_estimated = false;
@@ -108,6 +117,7 @@ struct LinearisedScales {
   double fastest_rate_1_s = 0;
   double yaw_time_constant_s = 0;  // the slower sway-yaw time constant (bounded, see .cpp)
   double fast_time_constant_s = 0; // the faster one
+  double unstable_rate_1_s = 0;    // the sway-yaw root's real part when positive (course-unstable)
 };
 LinearisedScales linearised_scales(const SimulationModel& model, const ModelParameters<double>& params,
                                    double speed_m_s, double propeller_rps);
