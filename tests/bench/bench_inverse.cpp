@@ -7,7 +7,7 @@
 //    rule (docs/inverse.md, Speed).
 // The counters give the work: Jacobian and residual passes over the whole track (segment
 // propagations divided by the segments), right-hand-side evaluations with and without Jets.
-// Run: build-inv/bin/bench_inverse --benchmark_filter=Kvlcc2 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Run: build/bin/bench_inverse --benchmark_filter=Kvlcc2 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

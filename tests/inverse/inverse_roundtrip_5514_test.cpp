@@ -2,7 +2,8 @@
 // "dissel", body-exact hydrostatics, two rudders, two propellers): a known smooth rudder
 // history through the steering gear, fixes at 1 Hz with 0.5 m Gaussian noise and two 20 m
 // outliers (fixed seeds), then the least-squares inverse. The rudder must come back within
-// the measured accuracy with a margin, and the re-simulated track within the noise.
+// the measured accuracy with a margin, and the re-simulated track within the noise. A 600 s
+// track checks the judgement of a fit on a course-unstable ship.
 // The program builds the 5514 potential-flow hull (about 3 s in Release, about 150 s under
 // AddressSanitizer): scripts/test.sh leaves it out of the sanitizer stage.
 #include <gtest/gtest.h>
@@ -70,6 +71,41 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
     EXPECT_GE(r.rudder_hi_rad[k], r.rudder_rad[k]);
     EXPECT_LE(std::abs(r.rudder_rad[k]), m.ship.rudders.front().max_angle_rad + 1e-12);
   }
+}
+
+// The 600 s track of the benchmark (bench_inverse, BM_Invert5514Smooth600s): the 5514 at 18 kn
+// on the potential-flow hull is course-unstable (a root of the linearised motion at +0.015 1/s), so one
+// shooting from the fitted initial state drifts off a long track whatever the rudder. The fit
+// is judged on the multiple-shooting segments: status ok, the drift reported as a warning
+// that names the instability, and the rudder within the 1 deg.
+TEST(InverseRoundTrip5514, LongTrackOnACourseUnstableShipIsJudgedOnItsSegments) {
+  const SimulationModel& m = model5514();
+  const test::RoundTripCase c =
+      test::sample_track(test::smooth_random_run(m, kSpeed, 10.0, 600, 1.0, 5), kNoise, 3, 20.0, 9);
+  InverseOptions o;
+  o.approach_speed_m_s = kSpeed;
+  o.noise_m = kNoise;
+  o.knot_spacing_s = 2.0;
+  o.propeller_rps = c.propeller_rps;
+  const InverseResult r = invert_track(m, m.parameters, c.track, o);
+  const double rms = test::rms_rudder_error(r, c, 20) / kInvDeg;
+  std::cout << "5514 600 s: rudder RMS error " << rms << " deg, track RMS " << r.rms_track_error_m
+            << " m (one shooting " << r.rms_single_shooting_m << " m), joins within " << r.max_continuity_defect_m
+            << " m, solves " << r.solves << ", iterations " << r.iterations << ", weight " << r.smoothing_weight
+            << ", status " << r.status << "\n";
+  for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.outliers, 3);
+  EXPECT_LT(r.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
+  EXPECT_LT(r.max_continuity_defect_m, 0.1 * kNoise);
+  // Measured 0.76 deg (docs/inverse.md); the bound is 1 deg.
+  EXPECT_LT(rms, 1.0);
+  // One shooting misses by several metres, and the warning names the instability.
+  EXPECT_GT(r.rms_single_shooting_m, 2.0 * kNoise * std::sqrt(2.0));
+  bool named = false;
+  for (const auto& w : r.warnings) named = named || w.find("course-unstable") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_LE(r.solves, 3);
 }
 
 }  // namespace

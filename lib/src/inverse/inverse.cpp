@@ -672,13 +672,14 @@ bool resimulate(const SimulationModel& model, const ModelParameters<double>& par
   return true;
 }
 
-// RMS 2-D miss of the states against the fixes, over the fixes within 5 sigma.
-double rms_within(const Track& track, const std::vector<StateVector<double>>& states, double sigma) {
+// RMS 2-D miss of the states against the fixes, over the fixes not flagged as outliers.
+double rms_without(const Track& track, const std::vector<StateVector<double>>& states, const std::vector<bool>& outlier) {
   double sum = 0;
   int in = 0;
   for (std::size_t i = 0; i < track.size(); ++i) {
-    const double e = std::hypot(states[i](kX) - track.x_m[i], states[i](kY) - track.y_m[i]);
-    if (e <= 5 * sigma) sum += e * e, ++in;
+    if (outlier[i]) continue;
+    const double ex = states[i](kX) - track.x_m[i], ey = states[i](kY) - track.y_m[i];
+    sum += ex * ex + ey * ey, ++in;
   }
   return in > 0 ? std::sqrt(sum / in) : 0.0;
 }
@@ -774,12 +775,15 @@ LinearisedScales linearised_scales(const SimulationModel& model, const ModelPara
   LinearisedScales out;
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Mat12>(a, false).eigenvalues();
   for (int i = 0; i < ev.size(); ++i) out.fastest_rate_1_s = std::max(out.fastest_rate_1_s, std::abs(ev(i)));
+  // A root right of zero (x, y and the heading give three exact zeros, left out by the
+  // threshold): the ship is unstable in the coupled sway-yaw-roll motion at this condition.
+  for (int i = 0; i < ev.size(); ++i)
+    if (ev(i).real() > 1e-6) out.unstable_rate_1_s = std::max(out.unstable_rate_1_s, ev(i).real());
   Eigen::Matrix2d sy;
   sy << a(kV, kV), a(kV, kR), a(kR, kV), a(kR, kR);
   const Eigen::Vector2cd e2 = Eigen::EigenSolver<Eigen::Matrix2d>(sy, false).eigenvalues();
   // The slower of the two sway-yaw time constants; a course-unstable ship (a root near or
   // right of zero) gets the faster one's ten times, and a ship without sway-yaw damping L/V.
-  out.unstable_rate_1_s = std::max({0.0, e2(0).real(), e2(1).real()});
   const double r1 = std::abs(e2(0).real()), r2 = std::abs(e2(1).real());
   const double slow = std::min(r1, r2), fast = std::max(r1, r2);
   const double lv = model.ship.particulars.length_pp_m / speed_m_s;
@@ -1324,12 +1328,12 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     fill_resimulation(model, params, track, s, restarts, knots, out);
     std::vector<StateVector<double>> single;
     if (resimulate(model, params, track, s, {restarts.front()}, knots, single)) {
-      out.rms_single_shooting_m = rms_within(track, single, s.sigma);
+      out.rms_single_shooting_m = rms_without(track, single, out.outlier);
       if (out.rms_single_shooting_m > 2.0 * std::sqrt(2.0) * s.sigma && out.rms_track_error_m <= 2.0 * std::sqrt(2.0) * s.sigma)
         out.warnings.push_back(
             "one shooting over the whole track from the fitted initial state misses it by " +
             fmt(out.rms_single_shooting_m) + " m RMS" +
-            (s.unstable_rate > 0 ? ": the ship is course-unstable here (a sway-yaw root at +" + fmt(s.unstable_rate) +
+            (s.unstable_rate > 0 ? ": the ship is course-unstable here (a root of the linearised motion at +" + fmt(s.unstable_rate) +
                                        " 1/s, doubling in " + fmt(std::log(2.0) / s.unstable_rate) +
                                        " s), so small differences grow"
                                  : ", so small differences grow over this track") +

@@ -117,7 +117,7 @@ struct LinearisedScales {
   double fastest_rate_1_s = 0;
   double yaw_time_constant_s = 0;  // the slower sway-yaw time constant (bounded, see .cpp)
   double fast_time_constant_s = 0; // the faster one
-  double unstable_rate_1_s = 0;    // the sway-yaw root's real part when positive (course-unstable)
+  double unstable_rate_1_s = 0;    // the largest real part of a root right of zero (unstable), or 0
 };
 LinearisedScales linearised_scales(const SimulationModel& model, const ModelParameters<double>& params,
                                    double speed_m_s, double propeller_rps);
