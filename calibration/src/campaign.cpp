@@ -226,6 +226,63 @@ std::vector<QuantitySpec> read_measured(const JsonObject& run, const std::vector
   return out;
 }
 
+// "fit_offsets": [components], "offset_scaling": "dynamic" (default) or "constant",
+// "offset_reference_speed_kn" (dynamic only; default the data set's highest speed).
+void read_captive_offsets(const JsonObject& d, const DatasetContext& ctx, const std::string& file,
+                          const std::vector<std::string>& components, std::size_t first_case, Campaign& c) {
+  const std::string source = d.value().source();
+  const auto list = d.optional("fit_offsets");
+  if (!list) {
+    for (const char* k : {"offset_scaling", "offset_reference_speed_kn"})
+      if (d.has(k))
+        throw InputError(source, d.pointer() + "/" + k, std::string(k) + " only with \"fit_offsets\" (the components to fit an offset to)",
+                         std::string(k) + " without fit_offsets");
+    return;
+  }
+  DatasetOffset::Scaling scaling = DatasetOffset::Scaling::kDynamic;
+  if (auto v = d.optional("offset_scaling"))
+    scaling = v->choice({"dynamic", "constant"}) == "dynamic" ? DatasetOffset::Scaling::kDynamic : DatasetOffset::Scaling::kConstant;
+  double max_speed = 0.0;
+  for (std::size_t i = first_case; i < c.cases.size(); ++i) max_speed = std::max(max_speed, c.cases[i].captive.speed_m_s);
+  double reference = max_speed;
+  if (auto v = d.optional("offset_reference_speed_kn")) {
+    if (scaling != DatasetOffset::Scaling::kDynamic)
+      v->fail("offset_reference_speed_kn only with \"offset_scaling\": \"dynamic\" (a constant offset has no reference speed)",
+              "a reference speed with \"offset_scaling\": \"constant\"");
+    reference = v->positive("a positive reference speed in kn (the speed at which the dynamic offsets are given)") * kCaptiveFileKnot;
+  }
+  const auto entries = list->array("an array of the components to fit a data-set offset to, among " + key_list(components));
+  if (entries.empty()) list->fail("at least one component among " + key_list(components) + " (or no fit_offsets at all)");
+  std::set<std::string> named;
+  for (const JsonValue& e : entries) {
+    const std::string k = e.string("a component name among " + key_list(components));
+    if (std::find(components.begin(), components.end(), k) == components.end()) {
+      const auto& all = captive_components();
+      const bool known = std::find(all.begin(), all.end(), k) != all.end();
+      e.fail("a component that this data set fits (" + key_list(components) + ")",
+             known ? quoted(k) + ", which is not in the data set's \"components\"" : "the unknown component " + quoted(k));
+    }
+    if (!named.insert(k).second) e.fail("each component once", quoted(k) + " again");
+    // The offset must be determined by the data: two runs at least measure the component.
+    std::vector<std::string> runs;
+    for (std::size_t i = first_case; i < c.cases.size(); ++i)
+      for (const QuantitySpec& q : c.cases[i].quantities)
+        if (q.key == k) runs.push_back(c.cases[i].name);
+    if (runs.size() < 2)
+      e.fail("a component measured in at least 2 runs of " + file +
+                 " (with one run the offset absorbs it whole and the data cannot determine the offset apart from the model)",
+             quoted(k) + ", measured in " + std::to_string(runs.size()) + " run" + (runs.size() == 1 ? " (" + runs[0] + ")" : "s"));
+    DatasetOffset off;
+    off.scaling = scaling;
+    off.dataset = ctx.name;
+    off.component = k;
+    off.unit = k == "yaw_kNm" || k == "roll_kNm" ? "kN m" : "kN";
+    off.reference_speed_m_s = scaling == DatasetOffset::Scaling::kDynamic ? reference : 0.0;
+    off.pointer = e.pointer();
+    c.offsets.push_back(off);
+  }
+}
+
 void read_captive(const JsonObject& d, const DatasetContext& ctx, const std::filesystem::path& base, Campaign& c) {
   const std::string file = (base / d["file"].non_empty_string("the captive CSV file")).lexically_normal().string();
   std::vector<std::string> components = {"sway_kN", "yaw_kNm", "roll_kNm"};
@@ -248,6 +305,7 @@ void read_captive(const JsonObject& d, const DatasetContext& ctx, const std::fil
   if (auto v = d.optional("runs"))
     for (const JsonValue& e : v->array("an array of run names to use")) only.insert(e.non_empty_string("a run name"));
 
+  const std::size_t first_case = c.cases.size();
   const CsvTable t = read_csv(file);
   const int run_col = t.column("run"), beta_col = t.column("beta_deg"), delta_col = t.column("delta_deg"),
             heel_col = t.column("heel_deg"), speed_col = t.column("speed_kn");
@@ -295,6 +353,7 @@ void read_captive(const JsonObject& d, const DatasetContext& ctx, const std::fil
     if (!seen.count(r)) throw InputError(d.value().source(), d.pointer() + "/runs", "runs of " + file, "the run " + quoted(r) + ", which it does not have");
   if (used == 0)
     throw InputError(file, "", "at least one run with a measured " + key_list(components), "none");
+  read_captive_offsets(d, ctx, file, components, first_case, c);
 }
 
 void read_free_running(const JsonObject& d, const DatasetContext& ctx, CaseSpec::Type type, Campaign& c) {
@@ -517,7 +576,16 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       dv.fail("a data set object with a \"type\" (captive, turning, zigzag, time_series)");
     const std::string type = JsonValue(doc, dv.json()["type"], dv.pointer() + "/type").choice({"captive", "turning", "zigzag", "time_series"});
     std::vector<const char*> keys = {"type", "name", "weight", "uncertainty", "relative_uncertainty", "uncertainty_floor", "notes"};
-    if (type == "captive") keys.insert(keys.end(), {"file", "components", "propeller_rps", "max_rudder_deg", "runs"});
+    if (type == "captive")
+      keys.insert(keys.end(), {"file", "components", "propeller_rps", "max_rudder_deg", "runs", "fit_offsets", "offset_scaling",
+                               "offset_reference_speed_kn"});
+    else
+      for (const char* k : {"fit_offsets", "offset_scaling", "offset_reference_speed_kn"})
+        if (dv.json().contains(k))
+          throw InputError(source, dv.pointer() + "/" + k,
+                           "data-set offsets only on a captive data set (a force or moment offset of the dynamometer or "
+                           "the model); a " + type + " data set has none",
+                           std::string(k) + " on a " + type + " data set");
     if (type == "turning" || type == "zigzag") {
       keys.push_back("runs");
       for (const char* k : kRunSetupKeys) keys.push_back(k);
@@ -693,6 +761,7 @@ Problem make_problem(const Campaign& c) {
   p.constants = c.constants;
   p.fingerprint = c.fingerprint;
   std::vector<std::size_t> offsets;
+  for (const DatasetOffset& d : c.offsets) p.offsets.push_back(OffsetSpec{d.name(), d.unit, {}});
   for (const CaseSpec& cs : c.cases) {
     offsets.push_back(p.measurements.size());
     p.groups.push_back(cs.dataset + "/" + cs.name);
@@ -706,6 +775,15 @@ Problem make_problem(const Campaign& c) {
       m.weight = q.weight;
       m.group = int(p.groups.size() - 1);
       p.measurements.push_back(m);
+      for (std::size_t k = 0; k < c.offsets.size(); ++k) {
+        const DatasetOffset& d = c.offsets[k];
+        double a = 0.0;
+        if (cs.type == CaseSpec::Type::kCaptive && d.dataset == cs.dataset && d.component == q.key)
+          a = d.scaling == DatasetOffset::Scaling::kConstant
+                  ? 1.0
+                  : (cs.captive.speed_m_s / d.reference_speed_m_s) * (cs.captive.speed_m_s / d.reference_speed_m_s);
+        p.offsets[k].coefficients.push_back(a);
+      }
     }
   }
   // The model without pointer constants is built once; with them, once per evaluation.
@@ -784,6 +862,12 @@ std::string csv_text(const std::string& s) {
   return q + "\"";
 }
 
+// The fitted value of measurement i: the model at the optimum plus its data-set offsets.
+double fitted_value(const FitResult& r, std::size_t i) {
+  if (i >= r.fit_prediction.values.size()) return kNan;
+  return r.fit_prediction.values[i] + (i < r.fit_offset.size() ? r.fit_offset[i] : 0.0);
+}
+
 bool is_blocking(const ConstantTarget& t) {
   return t.kind == ConstantTarget::Kind::kHullBlocking || t.kind == ConstantTarget::Kind::kRudderBlocking;
 }
@@ -803,24 +887,57 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["optimizer"] = {{"global", c.fit.global_algorithm}, {"global_evaluations", c.fit.global_evaluations},
                     {"local", c.fit.local_algorithm}, {"local_evaluations", c.fit.local_evaluations},
                     {"multistart", c.fit.multistart}, {"seed", c.fit.seed}, {"threads", c.threads}};
+  // The constants: value is the optimiser's; calibrated_value is what ship-calibrated.json
+  // holds (the start for a constant with no effect on these data).
+  const std::vector<double> written = calibrated_theta(r);
   nlohmann::json constants = nlohmann::json::array();
   for (std::size_t k = 0; k < r.constants.size(); ++k) {
     const ConstantResult& x = r.constants[k];
     constants.push_back({{"name", x.name}, {"start", x.start}, {"value", number_or_null(x.value)},
+                         {"calibrated_value", number_or_null(k < written.size() ? written[k] : kNan)},
                          {"lower", x.lower}, {"upper", x.upper}, {"at_bound", x.at_bound},
-                         {"identifiable", x.identifiable}, {"standard_error", number_or_null(x.standard_error)},
+                         {"identifiable", x.identifiable}, {"no_effect", x.no_effect},
+                         {"standard_error", number_or_null(x.standard_error)},
                          {"ci95_low", number_or_null(x.interval_low)}, {"ci95_high", number_or_null(x.interval_high)}});
   }
   j["constants"] = constants;
-  nlohmann::json corr = nlohmann::json::array();
-  for (const auto& row : r.correlation) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& v : row) a.push_back(number_or_null(v));
-    corr.push_back(a);
+  // The data-set offsets: fitted with the constants, reported here, never written into the ship.
+  nlohmann::json offsets = nlohmann::json::array();
+  for (std::size_t k = 0; k < c.offsets.size() && k < r.offsets.size(); ++k) {
+    const DatasetOffset& d = c.offsets[k];
+    const ConstantResult& x = r.offsets[k];
+    const bool dynamic = d.scaling == DatasetOffset::Scaling::kDynamic;
+    offsets.push_back({{"name", x.name}, {"dataset", d.dataset}, {"component", d.component}, {"unit", d.unit},
+                       {"scaling", dynamic ? "dynamic" : "constant"},
+                       {"reference_speed_kn", dynamic ? number_or_null(d.reference_speed_m_s / kCaptiveFileKnot) : nlohmann::json(nullptr)},
+                       {"value", number_or_null(x.value)}, {"identifiable", x.identifiable},
+                       {"standard_error", number_or_null(x.standard_error)},
+                       {"ci95_low", number_or_null(x.interval_low)}, {"ci95_high", number_or_null(x.interval_high)}});
+  }
+  j["offsets"] = offsets;
+  // "correlation": the constants among themselves (p x p); "parameter_correlation": the
+  // constants and the offsets, named.
+  const std::size_t p_constants = r.constants.size();
+  nlohmann::json corr = nlohmann::json::array(), corr_all = nlohmann::json::array();
+  for (std::size_t a = 0; a < r.correlation.size(); ++a) {
+    nlohmann::json row = nlohmann::json::array(), row_all = nlohmann::json::array();
+    for (std::size_t b = 0; b < r.correlation[a].size(); ++b) {
+      row_all.push_back(number_or_null(r.correlation[a][b]));
+      if (b < p_constants) row.push_back(number_or_null(r.correlation[a][b]));
+    }
+    if (a < p_constants) corr.push_back(row);
+    corr_all.push_back(row_all);
   }
   j["correlation"] = corr;
-  j["statistics"] = {{"measurements", r.measurements}, {"degrees_of_freedom", r.degrees_of_freedom},
-                     {"chi2_start", number_or_null(r.objective_start)}, {"chi2_fit", number_or_null(r.objective_fit)},
+  nlohmann::json parameter_names = nlohmann::json::array();
+  for (const ConstantResult& x : r.constants) parameter_names.push_back(x.name);
+  for (const ConstantResult& x : r.offsets) parameter_names.push_back(x.name);
+  j["parameter_correlation"] = {{"parameters", parameter_names}, {"matrix", corr_all}};
+  j["statistics"] = {{"measurements", r.measurements}, {"constants", r.constants.size()}, {"offsets", r.offsets.size()},
+                     {"degrees_of_freedom", r.degrees_of_freedom},
+                     {"chi2_start", number_or_null(r.objective_start)},
+                     {"chi2_start_offsets_fitted", number_or_null(r.objective_start_offsets)},
+                     {"chi2_fit", number_or_null(r.objective_fit)},
                      {"reduced_chi2", number_or_null(r.reduced_chi2)}, {"interval_basis", r.interval_basis},
                      {"interval_quantile", number_or_null(r.interval_quantile)}, {"confidence", 0.95}};
   // Identifiability, with the reason captive data cannot fix a blocking constant (spec §4).
@@ -829,6 +946,8 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   nlohmann::json vif = nlohmann::json::object();
   for (std::size_t k = 0; k < r.constants.size() && k < r.identifiability.vif.size(); ++k)
     vif[r.constants[k].name] = number_or_null(r.identifiability.vif[k]);
+  for (std::size_t k = 0; k < r.offsets.size() && p_constants + k < r.identifiability.vif.size(); ++k)
+    vif[r.offsets[k].name] = number_or_null(r.identifiability.vif[p_constants + k]);
   id["vif"] = vif;
   id["singular_values"] = r.identifiability.singular_values;
   id["no_effect"] = r.identifiability.no_effect;
@@ -869,7 +988,7 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
     if (r.start_prediction.values.size() == p.measurements.size())
       if (auto e = error_pct(m.measured, r.start_prediction.values[i])) { before[key].first += *e * *e; ++before[key].second; }
     if (r.fit_prediction.values.size() == p.measurements.size())
-      if (auto e = error_pct(m.measured, r.fit_prediction.values[i])) { after[key].first += *e * *e; ++after[key].second; }
+      if (auto e = error_pct(m.measured, fitted_value(r, i))) { after[key].first += *e * *e; ++after[key].second; }
   }
   nlohmann::json rms = nlohmann::json::object();
   std::set<std::string> keys;
@@ -893,9 +1012,10 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
                     {"error_pct", number_or_null(error_pct(m.measured, pred))},
                     {"normalised_residual", number_or_null(m.weight * (pred - m.measured) / m.uncertainty)}});
     }
-    nlohmann::json th = nlohmann::json::array();
+    nlohmann::json th = nlohmann::json::array(), off = nlohmann::json::array();
     for (double v : x.theta) th.push_back(number_or_null(v));
-    cv.push_back({{"left_out", x.group}, {"ok", x.ok}, {"message", x.message}, {"theta", th}, {"measurements", ms}});
+    for (double v : x.offsets) off.push_back(number_or_null(v));
+    cv.push_back({{"left_out", x.group}, {"ok", x.ok}, {"message", x.message}, {"theta", th}, {"offsets", off}, {"measurements", ms}});
   }
   j["cross_validation"] = {{"method", r.cross_validation_method}, {"cases", cv}};
   return j;
@@ -908,20 +1028,38 @@ std::string residuals_csv(const Campaign& c, const Problem& p, const FitResult& 
     << "# Values in the unit of each quantity's name; captive components in the signs of the 5514 data"
        " file (docs/captive.md). normalised residual = weight (predicted - measured) / uncertainty;"
        " error_pct = (measured - predicted) / measured * 100 (empty for a zero measurement)."
-       " loo_* = predicted with the case left out of the fit.\n";
+       " loo_* = predicted with the case left out of the fit. predicted_start is the model as declared, without"
+       " data-set offsets; predicted_fit and predicted_loo include the fitted data-set offset of the row's data set"
+       " and component, offset_fit and offset_loo (in the quantity's unit; 0 without one).\n";
   o << "dataset,case,quantity,measured,uncertainty,weight,predicted_start,predicted_fit,residual_start,residual_fit,"
-       "error_pct_start,error_pct_fit,predicted_loo,error_pct_loo\n";
-  std::vector<std::optional<double>> loo(p.measurements.size());
+       "error_pct_start,error_pct_fit,predicted_loo,error_pct_loo,offset_fit,offset_loo\n";
+  std::vector<std::optional<double>> loo(p.measurements.size()), loo_offset(p.measurements.size());
   for (const CrossValidationCase& x : r.cross_validation)
-    for (std::size_t k = 0; k < x.measurements.size() && k < x.predicted.size(); ++k)
-      if (std::isfinite(x.predicted[k])) loo[x.measurements[k]] = x.predicted[k];
+    for (std::size_t k = 0; k < x.measurements.size() && k < x.predicted.size(); ++k) {
+      const std::size_t i = x.measurements[k];
+      if (std::isfinite(x.predicted[k])) loo[i] = x.predicted[k];
+      if (!p.offsets.empty() && x.offsets.size() == p.offsets.size()) {
+        double t = 0.0;
+        for (std::size_t q = 0; q < p.offsets.size(); ++q) t += p.offsets[q].coefficients[i] * x.offsets[q];
+        loo_offset[i] = t;
+      }
+    }
   auto at = [](const Prediction& pr, std::size_t i) -> std::optional<double> {
     if (i >= pr.values.size() || !std::isfinite(pr.values[i])) return std::nullopt;
     return pr.values[i];
   };
   for (std::size_t i = 0; i < p.measurements.size(); ++i) {
     const Measurement& m = p.measurements[i];
-    const auto s0 = at(r.start_prediction, i), s1 = at(r.fit_prediction, i);
+    const auto s0 = at(r.start_prediction, i);
+    std::optional<double> s1 = at(r.fit_prediction, i), offset_fit;
+    if (s1 && i < r.fit_offset.size()) {
+      offset_fit = r.fit_offset[i];
+      *s1 += r.fit_offset[i];
+    }
+    if (p.offsets.empty()) {
+      if (s1) offset_fit = 0.0;
+      if (loo[i]) loo_offset[i] = 0.0;
+    }
     auto res = [&](const std::optional<double>& s) -> std::optional<double> {
       if (!s) return std::nullopt;
       return m.weight * (*s - m.measured) / m.uncertainty;
@@ -933,7 +1071,7 @@ std::string residuals_csv(const Campaign& c, const Problem& p, const FitResult& 
     o << csv_text(m.dataset) << "," << csv_text(m.case_name) << "," << csv_text(m.quantity) << "," << csv_cell(m.measured) << ","
       << csv_cell(m.uncertainty) << "," << csv_cell(m.weight) << "," << csv_cell(s0) << "," << csv_cell(s1) << ","
       << csv_cell(res(s0)) << "," << csv_cell(res(s1)) << "," << csv_cell(err(s0)) << "," << csv_cell(err(s1)) << ","
-      << csv_cell(loo[i]) << "," << csv_cell(err(loo[i])) << "\n";
+      << csv_cell(loo[i]) << "," << csv_cell(err(loo[i])) << "," << csv_cell(offset_fit) << "," << csv_cell(loo_offset[i]) << "\n";
   }
   return o.str();
 }

@@ -39,8 +39,18 @@ class Evaluator {
   Evaluator(const Problem& problem, const FitOptions& options)
       : problem_(problem), options_(options), started_(Clock::now()), last_save_(started_),
         last_progress_(started_) {
+    // The offsets' columns of the normalised residuals, b_ik = w_i a_ik / sigma_i: constant.
+    const std::size_t n = problem.measurements.size(), q = problem.offsets.size();
+    offset_columns_.setZero(Eigen::Index(n), Eigen::Index(q));
+    for (std::size_t k = 0; k < q; ++k)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Measurement& m = problem.measurements[i];
+        offset_columns_(Eigen::Index(i), Eigen::Index(k)) = m.weight * problem.offsets[k].coefficients[i] / m.uncertainty;
+      }
     load();
   }
+
+  const Eigen::MatrixXd& offset_columns() const { return offset_columns_; }
 
   // The prediction at theta, from the cache or the model.
   Prediction evaluate(const std::vector<double>& theta) {
@@ -85,16 +95,47 @@ class Evaluator {
     return p;
   }
 
-  // chi2 over the measurements with mask[i] (all when mask is empty).
+  // The offsets that minimise chi2 over the measurements with mask[i] (all when mask is
+  // empty) for these predictions: the weighted linear least-squares solution of
+  // min_beta || r0 + B beta ||^2, r0 the normalised residuals without offsets and B the
+  // offsets' columns (for offsets on disjoint measurements, as a campaign's are: minus the
+  // weighted mean of the residuals they touch). Minimum-norm where the mask leaves an offset
+  // nothing to touch. Empty without offsets.
+  Eigen::VectorXd offsets(const Prediction& p, const std::vector<char>& mask) const {
+    const Eigen::Index n = offset_columns_.rows(), q = offset_columns_.cols();
+    if (q == 0 || !p.ok) return Eigen::VectorXd::Zero(q);
+    Eigen::VectorXd r0 = Eigen::VectorXd::Zero(n);
+    Eigen::MatrixXd b = offset_columns_;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!mask.empty() && !mask[std::size_t(i)]) {
+        b.row(i).setZero();
+        continue;
+      }
+      r0(i) = residual(std::size_t(i), p.values[std::size_t(i)]);
+    }
+    if (!r0.allFinite()) return Eigen::VectorXd::Zero(q);
+    return Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(b).solve(-r0);
+  }
+
+  // Per measurement, the offsets' contribution sum_k a_ik beta_k to the prediction.
+  std::vector<double> offset_terms(const Eigen::VectorXd& beta) const {
+    std::vector<double> t(problem_.measurements.size(), 0.0);
+    for (std::size_t k = 0; k < problem_.offsets.size(); ++k)
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] += problem_.offsets[k].coefficients[i] * beta(Eigen::Index(k));
+    return t;
+  }
+
+  // chi2 over the measurements with mask[i] (all when mask is empty), with the offsets
+  // eliminated (variable projection): what the optimisers minimise.
   double objective(const Prediction& p, const std::vector<char>& mask) const {
     if (!p.ok) return kFailedObjective;
-    double s = 0.0;
-    for (std::size_t i = 0; i < p.values.size(); ++i) {
-      if (!mask.empty() && !mask[i]) continue;
-      const double r = residual(i, p.values[i]);
-      s += r * r;
-    }
-    return std::isfinite(s) ? s : kFailedObjective;
+    return chi2(p, mask, offset_terms(offsets(p, mask)));
+  }
+
+  // chi2 without offsets: the model as declared.
+  double objective_without_offsets(const Prediction& p, const std::vector<char>& mask) const {
+    if (!p.ok) return kFailedObjective;
+    return chi2(p, mask, std::vector<double>(p.values.size(), 0.0));
   }
 
   double residual(std::size_t i, double value) const {
@@ -195,8 +236,19 @@ class Evaluator {
     unsaved_ = 0;
   }
 
+  double chi2(const Prediction& p, const std::vector<char>& mask, const std::vector<double>& offset) const {
+    double s = 0.0;
+    for (std::size_t i = 0; i < p.values.size(); ++i) {
+      if (!mask.empty() && !mask[i]) continue;
+      const double r = residual(i, p.values[i] + offset[i]);
+      s += r * r;
+    }
+    return std::isfinite(s) ? s : kFailedObjective;
+  }
+
   const Problem& problem_;
   const FitOptions& options_;
+  Eigen::MatrixXd offset_columns_;
   std::mutex mutex_;
   std::map<std::vector<double>, Prediction> cache_;
   int evaluations_ = 0, cached_ = 0, failed_ = 0, unsaved_ = 0;
@@ -389,6 +441,8 @@ double student_t_975(int dof) {
 
 namespace {
 
+std::string quoted_name(const std::string& s) { return "\"" + s + "\""; }
+
 void check_problem(const Problem& problem, const FitOptions& o, const std::string& source) {
   const auto& cs = problem.constants;
   if (cs.empty()) throw InputError(source, "/constants", "at least one constant to fit", "none");
@@ -420,6 +474,38 @@ void check_problem(const Problem& problem, const FitOptions& o, const std::strin
       throw std::logic_error("calibration: measurement group out of range");
   }
   if (!problem.predict) throw std::logic_error("calibration: problem without a model");
+  // Offsets: each must touch two measurements or more (with one it would absorb that
+  // measurement and leave nothing of it to the constants), and the offsets must be
+  // separable from one another (full column rank).
+  const std::size_t n = problem.measurements.size();
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(problem.offsets.size()));
+  for (std::size_t k = 0; k < problem.offsets.size(); ++k) {
+    const OffsetSpec& off = problem.offsets[k];
+    if (off.coefficients.size() != n) throw std::logic_error("calibration: offset " + off.name + " without one coefficient per measurement");
+    std::size_t touched = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(off.coefficients[i]))
+        throw InputError(source, off.name, "finite offset coefficients", format_number(off.coefficients[i]));
+      touched += off.coefficients[i] != 0.0;
+      b(Eigen::Index(i), Eigen::Index(k)) = off.coefficients[i] * problem.measurements[i].weight / problem.measurements[i].uncertainty;
+    }
+    if (touched < 2)
+      throw InputError(source, off.name,
+                       "an offset that touches at least 2 measurements (with one it absorbs that measurement and the data "
+                       "cannot determine it apart from the model)",
+                       std::to_string(touched) + " measurement" + (touched == 1 ? "" : "s"));
+    for (std::size_t j = 0; j < cs.size(); ++j)
+      if (cs[j].name == off.name) throw InputError(source, off.name, "an offset name that no constant has", quoted_name(off.name));
+    for (std::size_t j = 0; j < k; ++j)
+      if (problem.offsets[j].name == off.name) throw InputError(source, off.name, "each offset once", quoted_name(off.name) + " twice");
+  }
+  if (b.cols() > 0) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(b);
+    qr.setThreshold(1e-10);
+    if (qr.rank() < b.cols())
+      throw InputError(source, "offsets", "offsets that touch different measurements (the data cannot tell them apart)",
+                       "offsets with linearly dependent coefficients");
+  }
   auto known = [](const std::string& n, std::initializer_list<const char*> list) {
     return std::any_of(list.begin(), list.end(), [&](const char* s) { return n == s; });
   };
@@ -469,7 +555,8 @@ bool residual_jacobian(Evaluator& ev, const Problem& problem, const FitOptions& 
   return true;
 }
 
-Identifiability diagnose(const Eigen::MatrixXd& jac, const Problem& problem, const FitOptions& o) {
+// Over the columns of jac, named by `names` (the constants, then the offsets).
+Identifiability diagnose(const Eigen::MatrixXd& jac, const std::vector<std::string>& names, const FitOptions& o) {
   Identifiability id;
   const Eigen::Index p = jac.cols();
   const int n = int(jac.rows());
@@ -478,8 +565,8 @@ Identifiability diagnose(const Eigen::MatrixXd& jac, const Problem& problem, con
   for (Eigen::Index j = 0; j < p; ++j) {
     const double norm = jac.col(j).norm();
     if (!(norm > 1e-12 * max_norm) || norm == 0.0) {
-      id.no_effect.push_back(problem.constants[std::size_t(j)].name);
-      id.warnings.push_back(problem.constants[std::size_t(j)].name +
+      id.no_effect.push_back(names[std::size_t(j)]);
+      id.warnings.push_back(names[std::size_t(j)] +
                             " has no effect on any measurement: these data cannot determine it");
     } else {
       active.push_back(j);
@@ -487,8 +574,8 @@ Identifiability diagnose(const Eigen::MatrixXd& jac, const Problem& problem, con
   }
   id.vif.assign(std::size_t(p), std::nullopt);
   if (n < p)
-    id.warnings.push_back("fewer measurements (" + std::to_string(n) + ") than constants (" +
-                          std::to_string(p) + "): the fit is underdetermined");
+    id.warnings.push_back("fewer measurements (" + std::to_string(n) + ") than fitted parameters (" +
+                          std::to_string(p) + ", constants and offsets): the fit is underdetermined");
   if (active.empty()) return id;
   Eigen::MatrixXd a(jac.rows(), Eigen::Index(active.size()));
   for (std::size_t k = 0; k < active.size(); ++k)
@@ -516,7 +603,7 @@ Identifiability diagnose(const Eigen::MatrixXd& jac, const Problem& problem, con
   for (std::size_t j = 0; j < q; ++j) {
     if (vif[j] < 1e299) id.vif[std::size_t(active[j])] = vif[j];
     if (vif[j] > o.vif_limit)
-      id.warnings.push_back(problem.constants[std::size_t(active[j])].name + ": variance inflation factor " +
+      id.warnings.push_back(names[std::size_t(active[j])] + ": variance inflation factor " +
                             (vif[j] < 1e299 ? format_number(vif[j]) : std::string("infinite")) +
                             " (above " + format_number(o.vif_limit) + ")");
   }
@@ -541,7 +628,7 @@ Identifiability diagnose(const Eigen::MatrixXd& jac, const Problem& problem, con
         pi = vjk * vjk > 1e-4 ? 1.0 : 0.0;  // an exact null direction: its members
       }
       if (pi > 0.5) {
-        group.push_back(problem.constants[std::size_t(active[j])].name);
+        group.push_back(names[std::size_t(active[j])]);
         share.push_back(pi);
       }
     }
@@ -588,7 +675,7 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   check_problem(problem, options, source);
   const auto t0 = Clock::now();
   FitOptions o = options;
-  const std::size_t p = problem.constants.size(), n = problem.measurements.size();
+  const std::size_t p = problem.constants.size(), n = problem.measurements.size(), q = problem.offsets.size();
   // BOBYQA needs two variables or more; Subplex is its derivative-free stand-in for one.
   if (p < 2 && o.local_algorithm == "LN_BOBYQA") o.local_algorithm = "LN_SBPLX";
   Evaluator ev(problem, o);
@@ -599,7 +686,8 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   std::vector<double> start(p);
   for (std::size_t j = 0; j < p; ++j) start[j] = problem.constants[j].start;
   r.start_prediction = ev.evaluate(start);
-  r.objective_start = ev.objective(r.start_prediction, all);
+  r.objective_start = ev.objective_without_offsets(r.start_prediction, all);
+  r.objective_start_offsets = ev.objective(r.start_prediction, all);
 
   // Global stage, then local polishes from the global optimum, the start and random points.
   std::vector<std::vector<double>> starts;
@@ -621,7 +709,7 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
     starts.push_back(std::move(s));
   }
   std::vector<double> best = start;
-  double best_f = r.objective_start;
+  double best_f = r.objective_start_offsets;  // what the stages minimise (offsets eliminated)
   for (std::size_t k = 0; k < starts.size(); ++k) {
     StageResult l = run_stage(ev, problem, o, all, "local " + std::to_string(k + 1) + "/" + std::to_string(starts.size()),
                               o.local_algorithm, starts[k], o.local_evaluations, o.seed + k + 1);
@@ -640,6 +728,8 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   r.theta = best;
   r.fit_prediction = ev.evaluate(best);
   r.objective_fit = ev.objective(r.fit_prediction, all);
+  const Eigen::VectorXd beta = ev.offsets(r.fit_prediction, all);
+  r.fit_offset = ev.offset_terms(beta);
 
   for (std::size_t j = 0; j < p; ++j) {
     const ConstantSpec& c = problem.constants[j];
@@ -652,6 +742,15 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
     const double tol = 1e-6 * (c.upper - c.lower);
     cr.at_bound = best[j] - c.lower <= tol || c.upper - best[j] <= tol;
     r.constants.push_back(cr);
+  }
+  for (std::size_t k = 0; k < q; ++k) {
+    ConstantResult cr;
+    cr.name = problem.offsets[k].name;
+    cr.start = 0.0;
+    cr.value = beta(Eigen::Index(k));
+    cr.lower = -std::numeric_limits<double>::infinity();
+    cr.upper = std::numeric_limits<double>::infinity();
+    r.offsets.push_back(cr);
   }
   auto finish = [&]() {
     ev.save();
@@ -668,15 +767,28 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
     return finish();
   }
 
-  // Statistics at the optimum.
+  // Statistics at the optimum, over the constants and the offsets together: the Jacobian
+  // of r(theta, beta) has the constants' columns (differences at fixed offsets) and the
+  // offsets' exact columns, so that the intervals account for the offsets.
   std::string jac_message;
-  if (!residual_jacobian(ev, problem, o, best, r.jacobian, jac_message)) {
+  Eigen::MatrixXd jac_constants;
+  if (!residual_jacobian(ev, problem, o, best, jac_constants, jac_message)) {
     r.status = "failed";
     r.message = jac_message;
     return finish();
   }
-  r.identifiability = diagnose(r.jacobian, problem, o);
-  r.degrees_of_freedom = int(n) - int(p);
+  const std::size_t m = p + q;  // fitted parameters
+  r.jacobian.resize(Eigen::Index(n), Eigen::Index(m));
+  r.jacobian.leftCols(Eigen::Index(p)) = jac_constants;
+  r.jacobian.rightCols(Eigen::Index(q)) = ev.offset_columns();
+  std::vector<std::string> names;
+  for (const ConstantSpec& c : problem.constants) names.push_back(c.name);
+  for (const OffsetSpec& off : problem.offsets) names.push_back(off.name);
+  r.identifiability = diagnose(r.jacobian, names, o);
+  for (ConstantResult& cr : r.constants)
+    cr.no_effect = std::find(r.identifiability.no_effect.begin(), r.identifiability.no_effect.end(), cr.name) !=
+                   r.identifiability.no_effect.end();
+  r.degrees_of_freedom = int(n) - int(m);
   r.reduced_chi2 = r.degrees_of_freedom > 0 ? r.objective_fit / r.degrees_of_freedom : 0.0;
   r.interval_basis = o.interval_basis == "auto" ? (r.degrees_of_freedom > 0 ? "residual" : "stated") : o.interval_basis;
   if (r.interval_basis == "residual" && r.degrees_of_freedom <= 0) r.interval_basis = "stated";
@@ -685,8 +797,8 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   std::vector<bool> free_direction;
   const Eigen::MatrixXd inv = normal_pseudo_inverse(r.jacobian, free_direction);
   r.covariance = scale * inv;
-  for (std::size_t j = 0; j < p; ++j) {
-    ConstantResult& cr = r.constants[j];
+  for (std::size_t j = 0; j < m; ++j) {
+    ConstantResult& cr = j < p ? r.constants[j] : r.offsets[j - p];
     cr.identifiable = !free_direction[j];
     if (!cr.identifiable) {
       r.covariance.row(Eigen::Index(j)).setZero();
@@ -699,11 +811,12 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
     cr.interval_low = cr.value - r.interval_quantile * se;
     cr.interval_high = cr.value + r.interval_quantile * se;
   }
-  r.correlation.assign(p, std::vector<std::optional<double>>(p));
-  for (std::size_t j = 0; j < p; ++j)
-    for (std::size_t k = 0; k < p; ++k) {
+  auto parameter = [&](std::size_t j) -> const ConstantResult& { return j < p ? r.constants[j] : r.offsets[j - p]; };
+  r.correlation.assign(m, std::vector<std::optional<double>>(m));
+  for (std::size_t j = 0; j < m; ++j)
+    for (std::size_t k = 0; k < m; ++k) {
       const double cjj = r.covariance(Eigen::Index(j), Eigen::Index(j)), ckk = r.covariance(Eigen::Index(k), Eigen::Index(k));
-      if (cjj > 0 && ckk > 0 && r.constants[j].identifiable && r.constants[k].identifiable)
+      if (cjj > 0 && ckk > 0 && parameter(j).identifiable && parameter(k).identifiable)
         r.correlation[j][k] = r.covariance(Eigen::Index(j), Eigen::Index(k)) / std::sqrt(cjj * ckk);
     }
   for (std::size_t j = 0; j < p; ++j)
@@ -741,14 +854,19 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
         const Prediction pr = ev.evaluate(cv.theta);
         cv.ok = pr.ok;
         cv.message = pr.ok ? s.outcome : pr.message;
-        for (std::size_t i : cv.measurements) cv.predicted.push_back(pr.values[i]);
+        // The offsets without the case, from the rows kept; they predict the left-out rows too.
+        const Eigen::VectorXd b = ev.offsets(pr, mask);
+        cv.offsets.assign(b.data(), b.data() + b.size());
+        const std::vector<double> terms = ev.offset_terms(b);
+        for (std::size_t i : cv.measurements) cv.predicted.push_back(pr.values[i] + terms[i]);
         r.stages.push_back(std::move(s));
       } else {
         // One Gauss-Newton step from the optimum for the reduced problem:
         // delta = -(J_-g^T J_-g)^+ J_-g^T r_-g, then the left-out rows linearly.
         Eigen::MatrixXd jr = r.jacobian;
         Eigen::VectorXd res = Eigen::VectorXd::Zero(Eigen::Index(n));
-        for (std::size_t i = 0; i < n; ++i) res(Eigen::Index(i)) = ev.residual(i, r.fit_prediction.values[i]);
+        for (std::size_t i = 0; i < n; ++i)
+          res(Eigen::Index(i)) = ev.residual(i, r.fit_prediction.values[i] + r.fit_offset[i]);
         Eigen::VectorXd rr = res;
         for (std::size_t i : cv.measurements) {
           jr.row(Eigen::Index(i)).setZero();
@@ -760,8 +878,12 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
         cv.theta = best;
         for (std::size_t j = 0; j < p; ++j)
           cv.theta[j] = std::clamp(best[j] + delta(Eigen::Index(j)), problem.constants[j].lower, problem.constants[j].upper);
-        Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(p));
+        Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(m));
         for (std::size_t j = 0; j < p; ++j) d(Eigen::Index(j)) = cv.theta[j] - best[j];
+        for (std::size_t k = 0; k < q; ++k) {
+          d(Eigen::Index(p + k)) = delta(Eigen::Index(p + k));
+          cv.offsets.push_back(beta(Eigen::Index(k)) + delta(Eigen::Index(p + k)));
+        }
         for (std::size_t i : cv.measurements) {
           const Measurement& m = problem.measurements[i];
           const double ri = res(Eigen::Index(i)) + r.jacobian.row(Eigen::Index(i)).dot(d);
@@ -777,6 +899,13 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   if (ev.failed() > 0)
     r.message = std::to_string(ev.failed()) + " evaluations failed and were penalised; the first: " + ev.failure_message();
   return finish();
+}
+
+std::vector<double> calibrated_theta(const FitResult& result) {
+  std::vector<double> theta = result.theta;
+  for (std::size_t k = 0; k < theta.size() && k < result.constants.size(); ++k)
+    if (result.constants[k].no_effect) theta[k] = result.constants[k].start;
+  return theta;
 }
 
 }  // namespace dissel::calibration

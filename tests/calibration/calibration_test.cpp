@@ -258,9 +258,198 @@ TEST(Identifiability, CaptiveDataCannotFixRudderBlocking) {
   for (const auto& w : s["identifiability"]["warnings"]) explained |= w.get<std::string>().find("omega_turn = 0") != std::string::npos;
   EXPECT_TRUE(explained);
   EXPECT_EQ(s["cross_validation"]["cases"].size(), 3u);
+  // The constant with no effect is not written at the optimiser's value: it keeps its start.
+  EXPECT_TRUE(r.constants[1].no_effect);
+  EXPECT_FALSE(r.constants[0].no_effect);
+  const std::vector<double> written = calibrated_theta(r);
+  EXPECT_EQ(written[1], c.constants[1].start);
+  EXPECT_EQ(written[0], r.theta[0]);
+  EXPECT_EQ(s["constants"][1]["calibrated_value"].get<double>(), c.constants[1].start);
+  EXPECT_TRUE(s["constants"][1]["no_effect"].get<bool>());
   // Never NaN in the outputs.
   EXPECT_EQ(s.dump().find("NaN"), std::string::npos);
   EXPECT_EQ(residuals_csv(c, p, r).find("nan"), std::string::npos);
+}
+
+// ---- Data-set offsets -------------------------------------------------------------------
+
+// Variable projection is exact: y = a exp(-b t) + c with c an offset (eliminated at every
+// evaluation) gives the same estimates, standard errors and correlations as the same
+// problem with c an ordinary constant fitted by the optimiser.
+TEST(Offsets, ProjectionEqualsFittingTheOffsetAsAConstant) {
+  Normal noise(31);
+  Problem base = decay_problem(2.0, 0.7, 0.05, noise);
+  for (auto& m : base.measurements) m.measured += 0.3;  // the offset
+  Problem projected = base;
+  projected.offsets = {OffsetSpec{"c", "1", std::vector<double>(8, 1.0)}};
+  Problem explicit_c = base;
+  explicit_c.constants.push_back({"c", -2.0, 2.0, 0.0});
+  auto model = base.predict;
+  explicit_c.predict = [model](const std::vector<double>& th) {
+    Prediction pr = model({th[0], th[1]});
+    for (double& v : pr.values) v += th[2];
+    return pr;
+  };
+  FitOptions o = quiet_local();
+  o.xtol_rel = 1e-12;
+  o.interval_basis = "residual";
+  o.cross_validation = "linearized";
+  const FitResult a = fit(projected, o, "projected"), b = fit(explicit_c, o, "explicit");
+  ASSERT_EQ(a.status, "converged") << a.message;
+  ASSERT_EQ(b.status, "converged") << b.message;
+  ASSERT_EQ(a.offsets.size(), 1u);
+  EXPECT_EQ(a.degrees_of_freedom, b.degrees_of_freedom);  // the offset counts as a parameter
+  EXPECT_NEAR(a.objective_fit, b.objective_fit, 1e-6 * b.objective_fit);
+  EXPECT_NEAR(a.offsets[0].value, b.constants[2].value, 1e-4);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(a.constants[std::size_t(k)].value, b.constants[std::size_t(k)].value, 1e-4) << k;
+    EXPECT_NEAR(*a.constants[std::size_t(k)].standard_error / *b.constants[std::size_t(k)].standard_error, 1.0, 1e-3) << k;
+  }
+  EXPECT_NEAR(*a.offsets[0].standard_error / *b.constants[2].standard_error, 1.0, 1e-3);
+  ASSERT_EQ(a.correlation.size(), 3u);
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(*a.correlation[j][k], *b.correlation[j][k], 1e-3) << j << " " << k;
+  // The offset and a (both raise the curve) are strongly correlated: leaving the offset's
+  // column out of the Jacobian would make a's interval far too narrow.
+  EXPECT_GT(std::abs(*a.correlation[0][2]), 0.3);
+  // Fitted values include the offset; "before" is the model without it.
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(a.fit_offset[i], a.offsets[0].value, 1e-12);
+  EXPECT_GT(a.objective_start, a.objective_start_offsets);
+  // Leave-one-out: the linearised step moves the offset too, as the explicit fit moves c.
+  ASSERT_EQ(a.cross_validation.size(), b.cross_validation.size());
+  for (std::size_t g = 0; g < a.cross_validation.size(); ++g) {
+    ASSERT_EQ(a.cross_validation[g].offsets.size(), 1u);
+    EXPECT_NEAR(a.cross_validation[g].offsets[0], b.cross_validation[g].theta[2], 1e-3) << g;
+    EXPECT_NEAR(a.cross_validation[g].predicted[0], b.cross_validation[g].predicted[0], 1e-3) << g;
+  }
+}
+
+// The captive runs of the offsets twin: drifts and rudder angles at two speeds, chosen
+// unsymmetric so that the offsets correlate with the constants.
+const char* kTwinCaptiveRuns[][4] = {
+    // run, beta_deg, delta_deg, speed_kn
+    {"d0", "0", "0", "2.28"},   {"d3", "3", "0", "2.28"},    {"d6", "6", "0", "2.28"},
+    {"d9", "9", "0", "2.28"},   {"dm4", "-4", "0", "2.28"},  {"r15", "0", "15", "2.28"},
+    {"r25", "2", "25", "2.28"}, {"rm10", "0", "-10", "2.28"}, {"s0", "0", "0", "1.6"},
+    {"s5", "5", "10", "1.6"},   {"s8", "8", "0", "1.6"},     {"sm20", "0", "-20", "1.6"}};
+
+std::string offsets_twin_campaign(const std::string& scaling) {
+  std::string csv = "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN,yaw_kNm\n";
+  for (const auto& r : kTwinCaptiveRuns) csv += std::string(r[0]) + "," + r[1] + "," + r[2] + ",0," + r[3] + ",1,1\n";
+  const std::string file = write_temp("twin_offsets.csv", csv);
+  return R"({"ship": ")" + test::project_path("data/ships/kvlcc2-l7.json") + R"(",
+    "constants": [{"name": "/forces/hull/mmg/y_v", "lower": -0.6, "upper": -0.1, "start": -0.25},
+                  {"name": "/forces/rudder/mmg/f_alpha", "lower": 1.0, "upper": 5.0, "start": 2.2}],
+    "data": [{"type": "captive", "name": "tank", "file": ")" + file + R"(", "components": ["sway_kN", "yaw_kNm"],
+              "relative_uncertainty": 0.05, "fit_offsets": ["sway_kN", "yaw_kNm"], "offset_scaling": ")" + scaling + R"("}],
+    "optimizer": {"global": "none", "local": "LN_BOBYQA", "local_evaluations": 150, "threads": 1},
+    "statistics": {"interval_basis": "stated", "cross_validation": "none"}})";
+}
+
+// Twin experiment: data made by the model at known constants, plus known dynamic offsets
+// (a hull asymmetry: proportional to U^2, given at the highest speed, 2.28 kn) and noise;
+// the fit must return the offsets and the constants within their 95 % intervals.
+TEST(Offsets, TwinRecoversDynamicOffsetsAndConstantsWithinIntervals) {
+  const Campaign c = parse_campaign_text(offsets_twin_campaign("dynamic"), "twin-offsets.json", {});
+  ASSERT_EQ(c.offsets.size(), 2u);
+  EXPECT_NEAR(c.offsets[0].reference_speed_m_s, 2.28 * 1852.0 / 3600.0, 1e-12);
+  Problem base = make_problem(c);
+  ASSERT_EQ(base.offsets.size(), 2u);
+  EXPECT_EQ(base.offsets[0].name, "tank sway_kN offset");
+  const std::vector<double> truth = {-0.33, 2.9};
+  const Prediction clean = base.predict(truth);
+  ASSERT_TRUE(clean.ok) << clean.message;
+  // Offsets of about a quarter of the typical value, and noise of 3 % of the largest value.
+  double largest[2] = {0, 0};
+  for (std::size_t i = 0; i < base.measurements.size(); ++i)
+    largest[i % 2] = std::max(largest[i % 2], std::abs(clean.values[i]));
+  ASSERT_EQ(base.measurements[0].quantity, "sway_kN");
+  ASSERT_EQ(base.measurements[1].quantity, "yaw_kNm");
+  const double offset_truth[2] = {0.08 * largest[0], -0.06 * largest[1]};
+  const double sigma[2] = {0.03 * largest[0], 0.03 * largest[1]};
+  Normal noise(4242);
+  const int draws = 40;
+  int hits = 0;
+  double se_sum = 0, s = 0, s2 = 0;
+  for (int d = 0; d < draws; ++d) {
+    Problem p = base;
+    for (std::size_t i = 0; i < p.measurements.size(); ++i) {
+      const std::size_t k = i % 2;
+      p.measurements[i].uncertainty = sigma[k];
+      p.measurements[i].measured = clean.values[i] + p.offsets[k].coefficients[i] * offset_truth[k] + sigma[k] * noise();
+    }
+    const FitResult r = fit(p, c.fit, c.source);
+    ASSERT_EQ(r.status, "converged") << r.message;
+    ASSERT_EQ(r.offsets.size(), 2u);
+    EXPECT_EQ(r.degrees_of_freedom, 24 - 4);
+    std::vector<std::pair<const ConstantResult*, double>> checks = {
+        {&r.constants[0], truth[0]}, {&r.constants[1], truth[1]}, {&r.offsets[0], offset_truth[0]}, {&r.offsets[1], offset_truth[1]}};
+    for (const auto& [x, t] : checks) {
+      ASSERT_TRUE(x->interval_low && x->interval_high) << x->name;
+      hits += (*x->interval_low <= t && t <= *x->interval_high);
+      if (d == 0) {
+        EXPECT_LE(*x->interval_low, t) << x->name;
+        EXPECT_GE(*x->interval_high, t) << x->name;
+      }
+    }
+    se_sum += *r.offsets[0].standard_error;
+    s += r.offsets[0].value;
+    s2 += r.offsets[0].value * r.offsets[0].value;
+  }
+  // 160 intervals at 95 %: 145 or more hit with probability 0.995 (binomial, mean 152,
+  // standard deviation 2.8); intervals that forget the offsets' columns, or offsets that
+  // are not removed from the constants' fit, fail. (Over 200 draws each of the four
+  // covers 94-96 %.)
+  EXPECT_GE(hits, 145);
+  const double sd = std::sqrt(std::max(0.0, s2 / draws - (s / draws) * (s / draws)));
+  // The stated standard error of the sway offset matches the scatter of its estimates
+  // (40 draws: the scatter itself is known to about 11 %).
+  EXPECT_GT(se_sum / draws / sd, 0.7);
+  EXPECT_LT(se_sum / draws / sd, 1.4);
+  // The mean of the fitted sway offsets is the truth within 3 standard errors of the mean.
+  EXPECT_NEAR(s / draws, offset_truth[0], 3.0 * se_sum / draws / std::sqrt(double(draws)));
+}
+
+// The same data with a constant offset (a dynamometer zero): a = 1 on every run, and the
+// fitted values and outputs carry the offsets, labelled, and they are not the ship's.
+TEST(Offsets, ConstantOffsetsInTheOutputs) {
+  const Campaign c = parse_campaign_text(offsets_twin_campaign("constant"), "twin-offsets.json", {});
+  Problem p = make_problem(c);
+  for (double a : p.offsets[1].coefficients) EXPECT_TRUE(a == 0.0 || a == 1.0);
+  const Prediction clean = p.predict({-0.33, 2.9});
+  ASSERT_TRUE(clean.ok);
+  for (std::size_t i = 0; i < p.measurements.size(); ++i) {
+    p.measurements[i].measured = clean.values[i] + (i % 2 == 0 ? 0.002 : -0.004);
+    p.measurements[i].uncertainty = i % 2 == 0 ? 1e-4 : 2e-4;
+  }
+  FitOptions o = c.fit;
+  o.cross_validation = "refit";
+  o.cross_validation_evaluations = 30;
+  const FitResult r = fit(p, o, c.source);
+  ASSERT_EQ(r.status, "converged") << r.message;
+  EXPECT_NEAR(r.offsets[0].value, 0.002, 1e-4);
+  EXPECT_NEAR(r.offsets[1].value, -0.004, 2e-4);
+  const nlohmann::json s = summary_json(c, p, r);
+  ASSERT_EQ(s["offsets"].size(), 2u);
+  EXPECT_EQ(s["offsets"][0]["name"], "tank sway_kN offset");
+  EXPECT_EQ(s["offsets"][0]["unit"], "kN");
+  EXPECT_EQ(s["offsets"][1]["unit"], "kN m");
+  EXPECT_EQ(s["offsets"][1]["scaling"], "constant");
+  EXPECT_TRUE(s["offsets"][1]["ci95_low"].is_number());
+  EXPECT_EQ(s["correlation"].size(), 2u);  // the constants among themselves
+  EXPECT_EQ(s["parameter_correlation"]["parameters"].size(), 4u);
+  EXPECT_EQ(s["parameter_correlation"]["matrix"].size(), 4u);
+  EXPECT_TRUE(s["identifiability"]["vif"].contains("tank yaw_kNm offset"));
+  EXPECT_EQ(s["statistics"]["degrees_of_freedom"], 24 - 4);
+  EXPECT_EQ(s["cross_validation"]["cases"][0]["offsets"].size(), 2u);
+  // The residual table: fitted values include the offset, which has its own column.
+  const std::string csv = residuals_csv(c, p, r);
+  EXPECT_NE(csv.find(",offset_fit,offset_loo\n"), std::string::npos);
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_LT(r.objective_fit, 1.0);  // exact data: the offsets remove the whole difference
+  EXPECT_GT(r.objective_start, r.objective_start_offsets);  // before = the model without offsets
+  // The calibrated ship: the constants only, as many as declared.
+  EXPECT_EQ(calibrated_theta(r).size(), 2u);
 }
 
 // ---- Bad input ------------------------------------------------------------------------
@@ -308,6 +497,62 @@ TEST(BadInput, CampaignFaultsAreClearErrors) {
   const std::string unmeasured = write_temp("unmeasured.csv", "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN\na,0,10,0,2,\n");
   expect_input_error(minimal_campaign(ks, R"([{"type": "captive", "file": ")" + unmeasured + R"(", "components": ["sway_kN"], "relative_uncertainty": 0.1}])"),
                      "at least one run with a measured");
+}
+
+TEST(BadInput, OffsetFaultsNameTheFileAndTheField) {
+  const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
+  const std::string csv = write_temp("offsets.csv",
+                                     "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN,yaw_kNm,roll_kNm\n"
+                                     "a,0,10,0,2,1,2,0.1\nb,4,0,0,2,2,3,0.2\nc,0,-10,0,1.5,-1,-2,-0.1\n");
+  auto captive = [&](const std::string& extra) {
+    return minimal_campaign(ks, R"([{"type": "captive", "file": ")" + csv +
+                                    R"(", "components": ["sway_kN", "yaw_kNm"], "relative_uncertainty": 0.1)" + extra + "}]");
+  };
+  // Each error names the campaign file and the JSON pointer of the field.
+  expect_input_error(captive(R"(, "fit_offsets": ["sway_kn"])"), "bad.json: /data/0/fit_offsets/0");
+  expect_input_error(captive(R"(, "fit_offsets": ["sway_kn"])"), "the unknown component \"sway_kn\"");
+  expect_input_error(captive(R"(, "fit_offsets": ["roll_kNm"])"), "\"roll_kNm\", which is not in the data set's \"components\"");
+  expect_input_error(captive(R"(, "fit_offsets": ["sway_kN", "sway_kN"])"), "/data/0/fit_offsets/1");
+  expect_input_error(captive(R"(, "fit_offsets": [])"), "/data/0/fit_offsets");
+  expect_input_error(captive(R"(, "fit_offsets": ["yaw_kNm"], "offset_scaling": "quadratic")"), "/data/0/offset_scaling");
+  expect_input_error(captive(R"(, "offset_scaling": "constant")"), "bad.json: /data/0/offset_scaling");
+  expect_input_error(captive(R"(, "fit_offsets": ["yaw_kNm"], "offset_scaling": "constant", "offset_reference_speed_kn": 2)"),
+                     "/data/0/offset_reference_speed_kn");
+  expect_input_error(captive(R"(, "fit_offsets": ["yaw_kNm"], "offset_reference_speed_kn": -2)"),
+                     "/data/0/offset_reference_speed_kn");
+  // A data set whose one run cannot determine an offset apart from the model.
+  expect_input_error(minimal_campaign(ks, R"([{"type": "captive", "file": ")" + csv +
+                                              R"(", "runs": ["b"], "components": ["sway_kN"], "relative_uncertainty": 0.1, "fit_offsets": ["sway_kN"]}])"),
+                     "measured in 1 run (b)");
+  // Offsets on a free-running data set.
+  expect_input_error(minimal_campaign(ks, R"([{"type": "turning", "speed_m_s": 1.1725, "fit_offsets": ["advance_lpp"], "runs": [{"run": "p35", "rudder_deg": -35, "measured": {"advance_lpp": 3.11}, "uncertainty": {"advance_lpp": 0.05}}]}])"),
+                     "bad.json: /data/0/fit_offsets: expected data-set offsets only on a captive data set");
+  // A good declaration parses, with the default dynamic scaling at the highest speed.
+  const Campaign good = parse_campaign_text(captive(R"(, "fit_offsets": ["yaw_kNm", "sway_kN"])"), "good.json", {});
+  ASSERT_EQ(good.offsets.size(), 2u);
+  EXPECT_EQ(good.offsets[0].component, "yaw_kNm");
+  EXPECT_EQ(good.offsets[0].scaling, DatasetOffset::Scaling::kDynamic);
+  EXPECT_NEAR(good.offsets[0].reference_speed_m_s, 2.0 * 1852.0 / 3600.0, 1e-12);
+  const Problem p = make_problem(good);
+  // Run c is at 1.5 kn: its coefficient is (1.5 / 2)^2.
+  EXPECT_NEAR(p.offsets[0].coefficients[5], 0.5625, 1e-12);
+  EXPECT_EQ(p.offsets[0].coefficients[4], 0.0);  // run c's sway: the other offset's
+  EXPECT_NEAR(p.offsets[1].coefficients[4], 0.5625, 1e-12);
+}
+
+TEST(BadInput, ProblemOffsetsThatTheDataCannotDetermine) {
+  Normal noise(8);
+  const Problem base = decay_problem(2.0, 0.7, 0.05, noise);
+  FitOptions o = quiet_local();
+  Problem p = base;
+  std::vector<double> one(8, 0.0);
+  one[3] = 1.0;
+  p.offsets = {OffsetSpec{"y offset", "1", one}};
+  EXPECT_THROW(fit(p, o, "x"), InputError);  // touches one measurement
+  p.offsets = {OffsetSpec{"first", "1", std::vector<double>(8, 1.0)}, OffsetSpec{"second", "1", std::vector<double>(8, 2.0)}};
+  EXPECT_THROW(fit(p, o, "x"), InputError);  // two offsets the data cannot tell apart
+  p.offsets = {OffsetSpec{"a", "1", std::vector<double>(8, 1.0)}};
+  EXPECT_THROW(fit(p, o, "x"), InputError);  // named like a constant
 }
 
 TEST(BadInput, NanObjectiveIsFlaggedNotFatal) {

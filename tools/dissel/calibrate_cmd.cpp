@@ -16,6 +16,7 @@
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/captive_signs.h"
 
 namespace dissel::cli {
 namespace {
@@ -35,12 +36,32 @@ void print_summary(const calibration::Campaign& c, const calibration::FitResult&
   std::cout.unsetf(std::ios::floatfield);
   std::cout << std::setprecision(6);
   for (const auto& k : r.constants) {
-    std::cout << "  " << std::left << std::setw(28) << k.name << std::right << " " << std::setw(12) << k.value;
+    std::cout << "  " << std::left << std::setw(28) << k.name << std::right << " ";
+    if (k.no_effect) {
+      // The optimiser's value of such a constant means nothing; it is not what is written.
+      std::cout << std::setw(12) << k.start << "   no effect on these data: kept at its start value\n";
+      continue;
+    }
+    std::cout << std::setw(12) << k.value;
     if (k.interval_low && k.interval_high)
       std::cout << "   95 % [" << *k.interval_low << ", " << *k.interval_high << "]";
     else
       std::cout << "   not identifiable from these data";
     if (k.at_bound) std::cout << "  (at a bound)";
+    std::cout << "\n";
+  }
+  if (!r.offsets.empty()) std::cout << "  data-set offsets (of the data, not written into the ship):\n";
+  for (std::size_t k = 0; k < r.offsets.size() && k < c.offsets.size(); ++k) {
+    const auto& x = r.offsets[k];
+    const auto& d = c.offsets[k];
+    std::cout << "  " << std::left << std::setw(28) << x.name << std::right << " " << std::setw(12) << x.value << " "
+              << d.unit;
+    if (x.interval_low && x.interval_high) std::cout << "   95 % [" << *x.interval_low << ", " << *x.interval_high << "]";
+    else std::cout << "   not identifiable from these data";
+    if (d.scaling == calibration::DatasetOffset::Scaling::kDynamic)
+      std::cout << "   (dynamic: at " << d.reference_speed_m_s / kCaptiveFileKnot << " kn, scaled with speed squared)";
+    else
+      std::cout << "   (constant)";
     std::cout << "\n";
   }
   for (const auto& w : r.identifiability.warnings) std::cout << "  warning: " << w << "\n";
@@ -72,20 +93,20 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     write_file_atomic(o->out_dir + "/residuals.csv", calibration::residuals_csv(c, problem, r));
     if (r.status == "converged") {
       // A constant with no effect on any measurement was not fitted, whatever value the
-      // optimiser left it at: the calibrated ship keeps its start (the declared value).
-      std::vector<double> theta = r.theta;
-      std::vector<std::string> kept;
-      for (std::size_t k = 0; k < theta.size(); ++k) {
-        const auto& none = r.identifiability.no_effect;
-        if (std::find(none.begin(), none.end(), c.constants[k].name) != none.end()) {
-          theta[k] = c.constants[k].start;
-          kept.push_back(c.constants[k].name);
-        }
-      }
+      // optimiser left it at: the calibrated ship keeps its start (the declared value;
+      // calibration::calibrated_theta decides it). The data-set offsets are not the ship's.
+      const std::vector<double> theta = calibration::calibrated_theta(r);
       Ship ship = calibration::ship_with_constants(c, theta);
       ship.notes.push_back("Calibrated by dissel calibrate " + o->campaign_path + ": see summary.json for the intervals.");
-      for (const std::string& name : kept)
-        ship.notes.push_back(name + " is not fitted (these data do not depend on it): it keeps its start value.");
+      for (const auto& k : r.constants)
+        if (k.no_effect)
+          ship.notes.push_back(k.name + " is not fitted (these data do not depend on it): it keeps its start value.");
+      if (!r.offsets.empty()) {
+        std::string names;
+        for (std::size_t k = 0; k < r.offsets.size(); ++k) names += (k ? ", " : "") + r.offsets[k].name;
+        ship.notes.push_back("Fitted together with data-set offsets (" + names +
+                             ") that belong to the test data, not to the ship: they are in summary.json, not here.");
+      }
       write_file_atomic(o->out_dir + "/ship-calibrated.json", ship_to_json(ship, std::filesystem::absolute(o->out_dir)) + "\n");
     }
     if (!fo.checkpoint_path.empty() && !o->keep_checkpoint && r.status == "converged")

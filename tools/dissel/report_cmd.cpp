@@ -739,8 +739,10 @@ int run_report(const ReportOptions& o) {
       calibration_json = calibration::summary_json(*cal, problem, r);
       write_file_atomic((staging.dir() / "calibration-residuals.csv").string(), calibration::residuals_csv(*cal, problem, r));
       if (r.status == "converged") {
-        ship = calibration::ship_with_constants(*cal, r.theta);
-        for (std::size_t k = 0; k < r.constants.size(); ++k) fitted.emplace_back(pointer_of_constant(r.constants[k].name), r.theta[k]);
+        // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
+        const std::vector<double> theta = calibration::calibrated_theta(r);
+        ship = calibration::ship_with_constants(*cal, theta);
+        for (std::size_t k = 0; k < r.constants.size(); ++k) fitted.emplace_back(pointer_of_constant(r.constants[k].name), theta[k]);
         // Also every number the fit changed, whatever its constant's name.
         const Json before = Json::parse(ship_to_json(cal->ship)).flatten(), after = Json::parse(ship_to_json(*ship)).flatten();
         for (auto it = after.begin(); it != after.end(); ++it)

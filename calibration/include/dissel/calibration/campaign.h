@@ -61,6 +61,24 @@ struct CaseSpec {
   std::vector<QuantitySpec> quantities;
 };
 
+// A data-set offset (docs/calibration.md, "Data-set offsets"): the Y0, N0, K0 (or X0) of a
+// captive-test regression, one fitted number per component of a captive data set that
+// declares it in "fit_offsets". It belongs to the data (a dynamometer zero, or an asymmetry
+// of the model or its appendages), not to the ship: it is fitted and reported, never
+// written into the calibrated ship. Prediction of run i: S_i + a_i beta, with a_i = 1
+// ("constant": a dynamometer zero) or a_i = (U_i / U_ref)^2 ("dynamic": a hydrodynamic
+// asymmetry, a force scaling like every other one with the dynamic pressure, beta given at
+// the reference speed U_ref).
+struct DatasetOffset {
+  enum class Scaling { kConstant, kDynamic } scaling = Scaling::kDynamic;
+  std::string dataset;    // the data set's name
+  std::string component;  // "sway_kN", "yaw_kNm", "roll_kNm", "surge_kN"
+  std::string unit;       // of the offset: "kN" or "kN m"
+  double reference_speed_m_s = 0.0;  // dynamic only
+  std::string pointer;    // where the campaign declares it: "/data/0/fit_offsets/1"
+  std::string name() const { return dataset + " " + component + " offset"; }
+};
+
 struct Campaign {
   std::string source;     // the campaign file
   std::string name;
@@ -71,6 +89,7 @@ struct Campaign {
   std::vector<ConstantSpec> constants;
   std::vector<ConstantTarget> targets;
   std::vector<CaseSpec> cases;
+  std::vector<DatasetOffset> offsets;  // in the order of the data sets and their fit_offsets
   FitOptions fit;
   int threads = 0;  // 0: every core
   std::string fingerprint;  // of the campaign text, the ship text and the overrides
@@ -79,12 +98,14 @@ struct Campaign {
 // Reads a campaign file (paths inside it are relative to its folder). Throws InputError
 // naming the campaign file and the JSON pointer, or the data file and its line, for every
 // fault: unknown keys or constants, bounds that exclude the start, empty or inconsistent
-// data sets, uncertainties that are missing or not positive.
+// data sets, uncertainties that are missing or not positive, offsets on a component that is
+// not fitted, on a data set that is not captive, or on fewer than two runs.
 Campaign load_campaign(const std::string& path);
 Campaign parse_campaign_text(const std::string& text, const std::string& source,
                              const std::filesystem::path& base_dir);
 
-// The calibration problem of the campaign: its cases run on `campaign.threads` threads.
+// The calibration problem of the campaign: its cases run on `campaign.threads` threads;
+// its offsets are the campaign's data-set offsets, with their coefficients a_i.
 // The campaign must outlive the problem.
 Problem make_problem(const Campaign& campaign);
 

@@ -5,8 +5,15 @@
 // collinearity diagnostics (condition number, VIF, Belsley's variance decomposition) and
 // leave-one-out cross-validation. docs/calibration.md describes the method and its choices.
 //
-// The objective is chi2(theta) = sum_i r_i^2 with r_i = w_i (S_i(theta) - D_i) / sigma_i,
-// D the measurement, S the prediction, sigma its uncertainty and w its weight.
+// The objective is chi2(theta, beta) = sum_i r_i^2 with
+//   r_i = w_i (S_i(theta) + sum_k a_ik beta_k - D_i) / sigma_i,
+// D the measurement, S the prediction, sigma its uncertainty and w its weight; beta are the
+// optional offsets (Problem::offsets: parameters of the data, such as the Y0, N0, K0 of a
+// captive test), which enter linearly with the fixed coefficients a_ik. The optimiser sees
+// only theta: at every evaluation the offsets are eliminated exactly by weighted linear
+// least squares (variable projection, Golub & Pereyra 1973), and the statistics at the
+// optimum (intervals, correlations, identifiability, leave-one-out) treat theta and beta
+// together, with the offsets' columns in the Jacobian.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,8 +53,18 @@ struct Prediction {
   std::string message;
 };
 
+// An offset: a parameter of the data, not of the model, that adds coefficients[i] * beta to
+// the prediction of measurement i (zero for the measurements it does not touch). It has no
+// bounds and no start (it starts at 0: "before the fit" means without offsets).
+struct OffsetSpec {
+  std::string name;  // "captive sway_kN offset"
+  std::string unit;  // of beta: "kN", "kN m"
+  std::vector<double> coefficients;  // one per measurement
+};
+
 struct Problem {
   std::vector<ConstantSpec> constants;
+  std::vector<OffsetSpec> offsets;  // optional
   std::vector<Measurement> measurements;
   std::vector<std::string> groups;  // names of the cases (leave-one-out units)
   // Must be safe to call from several threads at once, and deterministic.
@@ -93,11 +110,15 @@ struct FitOptions {
   double vif_limit = 10.0;
 };
 
+// A fitted constant, or a fitted offset (start 0, bounds -inf and +inf, never at a bound).
 struct ConstantResult {
   std::string name;
   double start = 0, value = 0, lower = 0, upper = 0;
   bool at_bound = false;      // within 1e-6 of its box's size from a bound
   bool identifiable = true;   // false: the data leave it (or a combination with it) free
+  // Its Jacobian column is zero: the data do not depend on it at all, so `value` is
+  // wherever the optimiser left it and means nothing; calibrated_theta() keeps the start.
+  bool no_effect = false;
   std::optional<double> standard_error, interval_low, interval_high;  // 95 %
 };
 
@@ -124,7 +145,8 @@ struct CrossValidationCase {
   std::string group;
   std::vector<std::size_t> measurements;  // indices into Problem::measurements
   std::vector<double> theta;              // fitted without the case
-  std::vector<double> predicted;          // of the left-out measurements, at theta
+  std::vector<double> offsets;            // the offsets fitted without the case
+  std::vector<double> predicted;          // of the left-out measurements, at theta (offsets included)
   bool ok = false;
   std::string message;
 };
@@ -135,17 +157,28 @@ struct FitResult {
   std::string status = "failed";
   std::string message;
   std::vector<ConstantResult> constants;
+  std::vector<ConstantResult> offsets;  // one per Problem::offsets, in its order
   std::vector<double> theta;  // the optimum
+  // The model's predictions (without offsets) at the start and at the optimum.
   Prediction start_prediction, fit_prediction;
-  double objective_start = 0, objective_fit = 0;
-  int measurements = 0, degrees_of_freedom = 0;
+  // Per measurement: sum_k a_ik beta_k at the optimum (0 without offsets). The fitted value
+  // of measurement i is fit_prediction.values[i] + fit_offset[i].
+  std::vector<double> fit_offset;
+  // chi2 at the start without offsets (the model as declared), at the start with the
+  // offsets fitted (what the offsets alone explain), and at the optimum.
+  double objective_start = 0, objective_start_offsets = 0, objective_fit = 0;
+  int measurements = 0, degrees_of_freedom = 0;  // dof = n - constants - offsets
   double reduced_chi2 = 0;
   std::string interval_basis;  // "stated" or "residual"
   double interval_quantile = 0;  // z or t multiplying the standard errors
-  Eigen::MatrixXd jacobian;      // of the normalised residuals at the optimum (n x p)
-  Eigen::MatrixXd covariance;    // of the constants (p x p), zero rows for non-identifiable
+  // Of the normalised residuals at the optimum, n x (p + q): the p constants, then the q
+  // offsets (their columns are w_i a_ik / sigma_i, exact).
+  Eigen::MatrixXd jacobian;
+  // Of the constants and the offsets ((p + q) x (p + q), same order), zero rows for the
+  // non-identifiable ones; correlation likewise.
+  Eigen::MatrixXd covariance;
   std::vector<std::vector<std::optional<double>>> correlation;
-  Identifiability identifiability;
+  Identifiability identifiability;  // over the constants and the offsets (names as given)
   std::vector<StageResult> stages;
   std::string cross_validation_method;
   std::vector<CrossValidationCase> cross_validation;
@@ -156,6 +189,11 @@ struct FitResult {
 // Checks the problem (bounds, starts, uncertainties, sizes) and throws InputError(source,
 // ...) for a fault, then fits. Never throws for a failing model: that is a result.
 FitResult fit(const Problem& problem, const FitOptions& options, const std::string& source);
+
+// The constants to write into a calibrated model: the optimum, except that a constant with
+// no effect on any measurement (ConstantResult::no_effect) keeps its start, since the
+// optimiser's value of it means nothing. Offsets are not among them: they belong to the data.
+std::vector<double> calibrated_theta(const FitResult& result);
 
 // The two-sided 97.5 % quantile of Student's t with `dof` degrees of freedom (the normal
 // quantile 1.959964 for dof = 0, meaning infinity).
