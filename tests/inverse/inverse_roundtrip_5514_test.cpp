@@ -108,5 +108,37 @@ TEST(InverseRoundTrip5514, LongTrackOnACourseUnstableShipIsJudgedOnItsSegments) 
   EXPECT_LE(r.solves, 3);
 }
 
+// The other round trip on the 5514: a 20/20 zigzag (the rudder through the steering
+// gear, reversals at its rate limit), 300 s at 1 Hz, 0.5 m noise, three 20 m outliers.
+TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
+  const SimulationModel& m = model5514();
+  const ManoeuvreRun run = test::zigzag_run(m, kSpeed, 20, 20, 300, 1.0, 10);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  const test::RoundTripCase c = test::sample_track(run, kNoise, 3, 20.0, 7);
+  InverseOptions o;
+  o.approach_speed_m_s = kSpeed;
+  o.noise_m = kNoise;
+  o.propeller_rps = c.propeller_rps;
+  const InverseResult r = invert_track(m, m.parameters, c.track, o);
+  const double rms = test::rms_rudder_error(r, c, 20) / kInvDeg;
+  std::cout << "5514 zigzag 20/20, 300 s: rudder RMS error " << rms << " deg, track RMS " << r.rms_track_error_m
+            << " m (one shooting " << r.rms_single_shooting_m << " m), solves " << r.solves << ", iterations "
+            << r.iterations << ", weight " << r.smoothing_weight << ", knots every " << r.knot_spacing_s
+            << " s, status " << r.status << "\n";
+  for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
+  for (const auto& l : r.active_limits) std::cout << "  limit " << l.kind << " " << l.start_s << "-" << l.end_s << "\n";
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_EQ(r.outliers, 3);
+  EXPECT_LT(r.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
+  // Measured 4.0 deg RMS on a history of +-20 deg (docs/inverse.md: the 1 deg is not
+  // met on a zigzag); the bound holds that with a margin and well below the history's size.
+  EXPECT_LT(rms, 6.0);
+  o.method = InverseOptions::Method::kQuasiSteady;
+  const InverseResult q = invert_track(m, m.parameters, c.track, o);
+  const double qrms = test::rms_rudder_error(q, c, 20) / kInvDeg;
+  std::cout << "5514 zigzag 20/20, quasi-steady: rudder RMS error " << qrms << " deg\n";
+  EXPECT_GT(qrms, rms);
+}
+
 }  // namespace
 }  // namespace dissel

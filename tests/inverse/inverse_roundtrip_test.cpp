@@ -4,6 +4,8 @@
 // noise; the quasi-steady shortcut is run on the same tracks to show the gap.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -152,6 +154,34 @@ TEST(InverseRoundTrip, TrackTighterThanTheShipCanTurnSaturatesAndIsFlagged) {
     EXPECT_LE(std::abs(a), 35 * kInvDeg + 1e-9);
   }
   for (double x : r.sim_x_m) EXPECT_TRUE(std::isfinite(x));
+}
+
+// Heading fixes (a gyro compass, 0.2 deg noise) beside the positions: on the sluggish
+// KVLCC2 the rudder is then better determined (measured: zigzag 6.2 -> 2.3 deg, smooth random
+// 2.3 -> 1.1 deg; docs/inverse.md), since the heading responds to the rudder one integration
+// sooner than the position.
+TEST(InverseRoundTrip, HeadingFixesSharpenTheRudderOfAZigzag) {
+  const auto& m = fx().model;
+  const ManoeuvreRun run = test::zigzag_run(m, test::kKvlcc2SpeedMs, 20, 20, 200, 1.0, 10);
+  ASSERT_TRUE(run.result.completed);
+  const test::RoundTripCase plain = test::sample_track(run, noise_m(), 3, 20.0, 7);
+  test::RoundTripCase gyro = plain;
+  constexpr double kHeadingNoiseDeg = 0.2;
+  std::mt19937 gen(21);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < gyro.track.size(); ++i)
+    gyro.track.heading_rad.push_back(run.result.records[i].state(kYaw) + kHeadingNoiseDeg * kInvDeg * unit(gen));
+  InverseOptions o = options();
+  const InverseResult a = invert_track(m, m.parameters, plain.track, o);
+  o.heading_noise_rad = kHeadingNoiseDeg * kInvDeg;
+  const InverseResult b = invert_track(m, m.parameters, gyro.track, o);
+  const double ea = test::rms_rudder_error(a, plain, kTail) / kInvDeg, eb = test::rms_rudder_error(b, gyro, kTail) / kInvDeg;
+  report("zigzag 20/20, positions only", a, ea);
+  report("zigzag 20/20, with 0.2 deg headings", b, eb);
+  EXPECT_TRUE(b.converged) << b.termination;
+  EXPECT_LT(eb, 0.6 * ea);
+  EXPECT_LT(eb, 3.0);
+  EXPECT_LT(b.rms_track_error_m, 1.5 * noise_m() * std::sqrt(2.0));
 }
 
 }  // namespace
