@@ -37,6 +37,7 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
   InverseOptions o;
   o.approach_speed_m_s = kSpeed;
   o.noise_m = kNoise;
+  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
   // The discrepancy search with its defaults: on this ship the first weight (100 /rad) leaves
   // the fit below the noise, so the linearised prediction of the weight has to work.
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
@@ -59,7 +60,7 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
   EXPECT_EQ(r.smoothing_choice, "discrepancy principle");
   EXPECT_LE(r.solves, 3);
   EXPECT_TRUE(r.status == "ok" || r.status == "poorly_determined") << r.status;
-  // Measured 2.34 deg (docs/inverse.md) for a history of 5.3 deg RMS; the bound keeps a margin
+  // Measured 2.40 deg (docs/inverse.md) for a history of 5.3 deg RMS; the bound keeps a margin
   // and stays well below the size of the history itself.
   EXPECT_LT(rms, 4.0);
   EXPECT_LT(rms, 0.75 * true_rms);
@@ -85,6 +86,7 @@ TEST(InverseRoundTrip5514, LongTrackOnACourseUnstableShipIsJudgedOnItsSegments) 
   InverseOptions o;
   o.approach_speed_m_s = kSpeed;
   o.noise_m = kNoise;
+  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
   o.knot_spacing_s = 2.0;
   o.propeller_rps = c.propeller_rps;
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
@@ -118,6 +120,7 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   InverseOptions o;
   o.approach_speed_m_s = kSpeed;
   o.noise_m = kNoise;
+  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
   o.propeller_rps = c.propeller_rps;
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
   const double rms = test::rms_rudder_error(r, c, 20) / kInvDeg;

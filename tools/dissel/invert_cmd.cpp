@@ -59,8 +59,9 @@ std::string rudder_csv(const InverseResult& r) {
 
 std::string track_csv(const Track& t, const InverseResult& r) {
   std::ostringstream out;
-  out << "# dissel invert: the track re-simulated under the fitted rudder history (one shooting from "
-         "the fitted initial state), at the given fix times.\n";
+  out << "# dissel invert (" << r.method << "): the track re-simulated under the fitted rudder history, at the "
+      << "given fix times (least squares: each multiple-shooting segment from its fitted initial state; "
+         "quasi-steady: one shooting from the track's first state).\n";
   out << "time_s,x_m,y_m,heading_deg,u_m_s,v_m_s,r_deg_s,roll_deg,rudder_deg\n";
   for (std::size_t i = 0; i < t.size(); ++i)
     row(out, {t.time_s[i], r.sim_x_m[i], r.sim_y_m[i], r.sim_heading_rad[i] / kDeg, r.sim_u_m_s[i], r.sim_v_m_s[i],
@@ -141,7 +142,7 @@ int run(const InvertOptions& o) {
   if (!(o.function_tolerance > 0 && o.function_tolerance < 1))
     throw InputError("command line", "--function-tolerance", "a relative tolerance in (0, 1)",
                      csv_number(o.function_tolerance));
-  if (!(o.stall_chi2 >= 0))
+  if (!(o.stall_chi2 >= 0 && std::isfinite(o.stall_chi2)))
     throw InputError("command line", "--stall-chi2", "a chi-square gain >= 0 (0 turns the rule off)",
                      csv_number(o.stall_chi2));
   if (!(o.heading_noise_deg > 0))

@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -115,6 +116,9 @@ double huber1(double a, double r, double& g) {
 }
 
 // ---- The least-squares problem.
+
+// Fixes further than this many sigma from the fit are left out of the discrepancy (outliers).
+constexpr double kDiscrepancyCut = 4.0;
 
 struct Segment {
   int first_fix = 0, last_fix = 0;  // inclusive; last_fix is the next segment's first
@@ -619,8 +623,10 @@ Setup make_setup(const SimulationModel& model, const ModelParameters<double>& pa
     if (!(*o.time_step_s > 0)) throw InputError("command line", "--time-step-s", "a positive step", fmt(*o.time_step_s));
     s.step = *o.time_step_s;
   } else {
-    // RK4 with h |lambda|max <= 1: the fastest mode (heave and pitch, which a horizontal
-    // track barely excites) is damped within 1.3 % per step, the sway-yaw modes to 1e-6.
+    // RK4 with h |lambda|max <= 1: the fastest mode's amplitude per step is within 0.7 % of
+    // exp(lambda h) for the 30 %-damped heave-pitch mode that sets it on the 5514 and the
+    // KVLCC2 (a horizontal track barely excites it), 1.9 % at worst (a real root); the
+    // sway-yaw modes to 1e-6.
     s.step = std::min(s.dt_median, 1.0 / std::max(ls.fastest_rate_1_s, 1e-6));
   }
   if (o.knot_spacing_s) {
@@ -775,10 +781,18 @@ LinearisedScales linearised_scales(const SimulationModel& model, const ModelPara
   LinearisedScales out;
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Mat12>(a, false).eigenvalues();
   for (int i = 0; i < ev.size(); ++i) out.fastest_rate_1_s = std::max(out.fastest_rate_1_s, std::abs(ev(i)));
-  // A root right of zero (x, y and the heading give three exact zeros, left out by the
-  // threshold): the ship is unstable in the coupled sway-yaw-roll motion at this condition.
-  for (int i = 0; i < ev.size(); ++i)
-    if (ev(i).real() > 1e-6) out.unstable_rate_1_s = std::max(out.unstable_rate_1_s, ev(i).real());
+  // A root right of zero: the ship is unstable at this condition. x, y and the heading feed
+  // back into nothing, so the matrix is block-triangular and the other nine states' block
+  // holds exactly the non-zero roots (the three zeros, a Jordan block in (y, heading), would
+  // split by round-off into a spurious pair).
+  {
+    const int keep[9] = {kZ, kRoll, kPitch, kU, kV, kW, kP, kQ, kR};
+    Eigen::Matrix<double, 9, 9> a9;
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 9; ++j) a9(i, j) = a(keep[i], keep[j]);
+    const Eigen::VectorXcd e9 = Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>>(a9, false).eigenvalues();
+    for (int i = 0; i < e9.size(); ++i) out.unstable_rate_1_s = std::max(out.unstable_rate_1_s, e9(i).real());
+  }
   Eigen::Matrix2d sy;
   sy << a(kV, kV), a(kV, kR), a(kR, kV), a(kR, kR);
   const Eigen::Vector2cd e2 = Eigen::EigenSolver<Eigen::Matrix2d>(sy, false).eigenvalues();
@@ -941,7 +955,10 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       knots.angle_rad[std::size_t(k)] =
           std::clamp(interpolate_at(track.time_s, qs, t0 + k * spacing), -s.max_angle, s.max_angle);
     fill_resimulation(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, out);
-    out.rms_single_shooting_m = out.rms_track_error_m;
+    std::vector<StateVector<double>> single;
+    out.rms_single_shooting_m = resimulate(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, single)
+                                    ? rms_without(track, single, out.outlier)
+                                    : std::numeric_limits<double>::infinity();
   } else {
     // ---- Least squares with multiple shooting.
     ProblemData d;
@@ -1073,15 +1090,13 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
         for (int j = 0; j < fixes; ++j) {
           const std::size_t i = std::size_t(seg.first_fix + j);
           const double ex = p.states[std::size_t(j)](kX) - track.x_m[i], ey = p.states[std::size_t(j)](kY) - track.y_m[i];
-          if (std::hypot(ex, ey) > 4 * s.sigma) continue;
+          if (std::hypot(ex, ey) > kDiscrepancyCut * s.sigma) continue;
           sum += ex * ex + ey * ey;
           ++count;
         }
       }
       return count > 0 ? std::sqrt(sum / (2.0 * count)) : 1e300;
     };
-    std::vector<double*> all_blocks;
-    for (auto& st : states) all_blocks.push_back(st.data());
     auto snapshot = [&]() {
       std::vector<double> v2(knots.angle_rad);
       for (auto& st : states) v2.insert(v2.end(), st.data(), st.data() + kNs);
@@ -1103,8 +1118,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       ++out.solves;
       out.iterations += int(summary.iterations.size()) - 1;
       last_summary = summary;
-      const double dd = discrepancy();
-      return dd;
+      return discrepancy();
     };
     struct Trial {
       double w, dis;
@@ -1132,38 +1146,36 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       eo.num_threads = threads;
       double cost = 0;
       ceres::CRSMatrix m;
-      problem.Evaluate(eo, &cost, r, nullptr, j ? &m : nullptr);
+      if (!problem.Evaluate(eo, &cost, r, nullptr, j ? &m : nullptr)) return false;
       if (j) *j = to_eigen(m);
-      return cost;
+      return true;
     };
     const int rpf = residuals_per_fix(track);
-    auto linearise = [&](double w) {
+    // Empty when the model cannot be evaluated at the current point.
+    auto linearise = [&](double w) -> std::optional<LinearisedFit> {
       LinearisedFit f;
       f.weight = w;
       std::vector<double> r_seg, r_other, r_smooth;
       Eigen::SparseMatrix<double, Eigen::RowMajor> j_seg, j_other, j_smooth;
-      evaluate(seg_ids, &r_seg, &j_seg);
-      evaluate(smooth_ids, &r_smooth, &j_smooth);
-      if (!other_ids.empty()) evaluate(other_ids, &r_other, &j_other);
+      if (!evaluate(seg_ids, &r_seg, &j_seg) || !evaluate(smooth_ids, &r_smooth, &j_smooth) ||
+          !evaluate(other_ids, &r_other, &j_other))
+        return std::nullopt;
       const Eigen::Map<const Eigen::VectorXd> rs(r_seg.data(), long(r_seg.size()));
       const Eigen::Map<const Eigen::VectorXd> rm(r_smooth.data(), long(r_smooth.size()));
-      f.h_fixed = Eigen::SparseMatrix<double>(j_seg.transpose()) * j_seg;
-      f.g_fixed = j_seg.transpose() * rs;
-      if (!other_ids.empty()) {
-        const Eigen::Map<const Eigen::VectorXd> ro(r_other.data(), long(r_other.size()));
-        f.h_fixed += Eigen::SparseMatrix<double>(j_other.transpose()) * j_other;
-        f.g_fixed += j_other.transpose() * ro;
-      }
+      const Eigen::Map<const Eigen::VectorXd> ro(r_other.data(), long(r_other.size()));
+      f.h_fixed = Eigen::SparseMatrix<double>(j_seg.transpose()) * j_seg +
+                  Eigen::SparseMatrix<double>(j_other.transpose()) * j_other;
+      f.g_fixed = j_seg.transpose() * rs + j_other.transpose() * ro;
       f.h_smooth = Eigen::SparseMatrix<double>(j_smooth.transpose()) * j_smooth;
       f.g_smooth = j_smooth.transpose() * rm;
       // The position rows of the fixes inside Huber's quadratic zone (there the residual is
-      // the plain e / sigma); the outliers stay out, as in the discrepancy itself.
+      // the plain e / sigma) and within the discrepancy's 4 sigma: the outliers stay out.
       std::vector<int> rows;
       int row = 0;
       for (const Segment& seg : d.segments) {
         const int fixes = seg.last_fix - seg.first_fix + (seg.last ? 1 : 0);
         for (int j = 0; j < fixes; ++j, row += rpf)
-          if (std::hypot(r_seg[std::size_t(row)], r_seg[std::size_t(row) + 1]) < d.huber)
+          if (std::hypot(r_seg[std::size_t(row)], r_seg[std::size_t(row) + 1]) < std::min(d.huber, kDiscrepancyCut))
             rows.push_back(row), rows.push_back(row + 1);
         if (!seg.last) row += kNs;
       }
@@ -1200,6 +1212,9 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       double w = weight;
       double dis = run(w);
       while (out.solves < kMaxSolves && std::abs(dis / s.sigma - 1) > 0.05) {
+        // A solve that could not evaluate its start (the model diverges there) ends the
+        // search: another weight from the same point cannot help.
+        if (last_summary.termination_type == ceres::FAILURE || !(dis < 1e300)) break;
         double lo = kWMin, hi = kWMax;  // the largest weight below the noise, the smallest above
         bool have_lo = false, have_hi = false;
         for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -1208,15 +1223,18 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
           if (tr.dis >= s.sigma && tr.w <= hi) hi = tr.w, have_hi = true;
         }
         if (!(lo < hi)) break;  // not monotone: keep the closest trial
-        const LinearisedFit lin = linearise(w);
-        const double n_pos = double(lin.r_pos.size());
-        const double rms_now = n_pos > 0 ? std::sqrt(lin.r_pos.squaredNorm() / n_pos) : 0.0;
+        const std::optional<LinearisedFit> lin = linearise(w);
+        // The linearised discrepancy at this weight: the reference of the predicted ratio (it
+        // includes what is left of the step when the solve stopped early or at a bound).
+        const LinearisedPrediction here = lin ? predict(*lin, w) : LinearisedPrediction{};
+        const double rms_ref = here.ok ? here.rms : 0.0;
         double w_next = 0;
         const double aim = dis < s.sigma ? 0.975 : 1.025;
         // D(w) predicted as this solve's discrepancy times the linearised ratio.
         auto fp = [&](double ww) {
-          const LinearisedPrediction p = predict(lin, ww);
-          return p.ok && rms_now > 0 ? f(dis * p.rms / rms_now / aim) : std::nan("");
+          if (!lin || !(rms_ref > 0)) return std::nan("");
+          const LinearisedPrediction p = predict(*lin, ww);
+          return p.ok ? f(dis * p.rms / rms_ref / aim) : std::nan("");
         };
         double la = std::log(lo), lb = std::log(hi);
         const double fa = fp(lo), fb = fp(hi);
@@ -1253,9 +1271,12 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
         out.smoothing_choice = "discrepancy principle";
       } else if (all_below && trials.back().w >= kWMax) {
         out.smoothing_choice = "discrepancy principle: the fit stays below the noise up to the largest weight";
-      } else if (all_above && trials.back().w <= kWMin) {
-        out.smoothing_choice = "discrepancy principle: the fit stays above the noise down to the smallest weight";
-        out.warnings.push_back("even with the least smoothing the fit's residual (" + fmt(trials.back().dis) +
+      } else if (all_above) {
+        out.smoothing_choice = trials.back().w <= kWMin
+                                   ? "discrepancy principle: the fit stays above the noise down to the smallest weight"
+                                   : "discrepancy principle: the fit stays above the noise at every weight tried";
+        out.warnings.push_back("even with the least smoothing tried (" + fmt(trials.back().w) +
+                               " /rad) the fit's residual (" + fmt(trials.back().dis) +
                                " m per axis) exceeds the stated noise (" + fmt(s.sigma) + " m)");
       } else {
         out.smoothing_choice = "discrepancy principle: the closest of " + std::to_string(trials.size()) +
