@@ -1041,7 +1041,7 @@ std::string residuals_csv(const Campaign& c, const Problem& p, const FitResult& 
       if (!p.offsets.empty() && x.offsets.size() == p.offsets.size()) {
         double t = 0.0;
         for (std::size_t q = 0; q < p.offsets.size(); ++q) t += p.offsets[q].coefficients[i] * x.offsets[q];
-        loo_offset[i] = t;
+        if (loo[i] && std::isfinite(t)) loo_offset[i] = t;  // only beside a left-out prediction
       }
     }
   auto at = [](const Prediction& pr, std::size_t i) -> std::optional<double> {

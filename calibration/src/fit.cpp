@@ -728,7 +728,10 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   r.theta = best;
   r.fit_prediction = ev.evaluate(best);
   r.objective_fit = ev.objective(r.fit_prediction, all);
-  const Eigen::VectorXd beta = ev.offsets(r.fit_prediction, all);
+  // Offsets are undefined where the model failed: NaN, written as null, never as 0.
+  const Eigen::VectorXd beta = r.fit_prediction.ok
+                                   ? ev.offsets(r.fit_prediction, all)
+                                   : Eigen::VectorXd::Constant(Eigen::Index(q), std::numeric_limits<double>::quiet_NaN());
   r.fit_offset = ev.offset_terms(beta);
 
   for (std::size_t j = 0; j < p; ++j) {
@@ -788,7 +791,11 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   for (ConstantResult& cr : r.constants)
     cr.no_effect = std::find(r.identifiability.no_effect.begin(), r.identifiability.no_effect.end(), cr.name) !=
                    r.identifiability.no_effect.end();
-  r.degrees_of_freedom = int(n) - int(m);
+  // A constant with no effect on any measurement is not fitted (it keeps its start,
+  // calibrated_theta) and uses no degree of freedom.
+  int unfitted = 0;
+  for (const ConstantResult& cr : r.constants) unfitted += cr.no_effect ? 1 : 0;
+  r.degrees_of_freedom = int(n) - int(m) + unfitted;
   r.reduced_chi2 = r.degrees_of_freedom > 0 ? r.objective_fit / r.degrees_of_freedom : 0.0;
   r.interval_basis = o.interval_basis == "auto" ? (r.degrees_of_freedom > 0 ? "residual" : "stated") : o.interval_basis;
   if (r.interval_basis == "residual" && r.degrees_of_freedom <= 0) r.interval_basis = "stated";
@@ -855,7 +862,9 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
         cv.ok = pr.ok;
         cv.message = pr.ok ? s.outcome : pr.message;
         // The offsets without the case, from the rows kept; they predict the left-out rows too.
-        const Eigen::VectorXd b = ev.offsets(pr, mask);
+        const Eigen::VectorXd b =
+            pr.ok ? ev.offsets(pr, mask)
+                  : Eigen::VectorXd::Constant(Eigen::Index(q), std::numeric_limits<double>::quiet_NaN());
         cv.offsets.assign(b.data(), b.data() + b.size());
         const std::vector<double> terms = ev.offset_terms(b);
         for (std::size_t i : cv.measurements) cv.predicted.push_back(pr.values[i] + terms[i]);

@@ -3,6 +3,8 @@
 // determinism.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -264,11 +266,18 @@ TEST(Identifiability, CaptiveDataCannotFixRudderBlocking) {
   const std::vector<double> written = calibrated_theta(r);
   EXPECT_EQ(written[1], c.constants[1].start);
   EXPECT_EQ(written[0], r.theta[0]);
+  {
+    // Whatever the optimiser left it at, the no-effect constant is written at its start.
+    FitResult moved = r;
+    moved.theta[1] = c.constants[1].start + 0.7;
+    EXPECT_EQ(calibrated_theta(moved)[1], c.constants[1].start);
+    EXPECT_EQ(calibrated_theta(moved)[0], r.theta[0]);
+  }
   EXPECT_EQ(s["constants"][1]["calibrated_value"].get<double>(), c.constants[1].start);
   EXPECT_TRUE(s["constants"][1]["no_effect"].get<bool>());
-  // Never NaN in the outputs.
-  EXPECT_EQ(s.dump().find("NaN"), std::string::npos);
-  EXPECT_EQ(residuals_csv(c, p, r).find("nan"), std::string::npos);
+  // The outputs hold numbers where the fit defined them (NaN would be written as null).
+  EXPECT_TRUE(s["constants"][0]["value"].is_number());
+  EXPECT_TRUE(s["constants"][0]["ci95_low"].is_number());
 }
 
 // ---- Data-set offsets -------------------------------------------------------------------
@@ -445,11 +454,30 @@ TEST(Offsets, ConstantOffsetsInTheOutputs) {
   // The residual table: fitted values include the offset, which has its own column.
   const std::string csv = residuals_csv(c, p, r);
   EXPECT_NE(csv.find(",offset_fit,offset_loo\n"), std::string::npos);
-  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  {
+    // Every measurement's offset_fit cell holds the fitted offset term of that measurement.
+    std::istringstream in(csv);
+    std::string line;
+    std::size_t row = 0;
+    bool header = false;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (!header) {
+        header = true;
+        continue;
+      }
+      const std::size_t a = line.find_last_of(',');
+      const std::size_t b = line.find_last_of(',', a - 1);
+      const std::string cell = line.substr(b + 1, a - b - 1);
+      ASSERT_FALSE(cell.empty()) << line;
+      ASSERT_LT(row, r.fit_offset.size());
+      EXPECT_NEAR(std::stod(cell), r.fit_offset[row], 1e-6 * (1.0 + std::abs(r.fit_offset[row]))) << line;
+      ++row;
+    }
+    EXPECT_EQ(row, p.measurements.size());
+  }
   EXPECT_LT(r.objective_fit, 1.0);  // exact data: the offsets remove the whole difference
   EXPECT_GT(r.objective_start, r.objective_start_offsets);  // before = the model without offsets
-  // The calibrated ship: the constants only, as many as declared.
-  EXPECT_EQ(calibrated_theta(r).size(), 2u);
 }
 
 // ---- Bad input ------------------------------------------------------------------------

@@ -57,7 +57,8 @@ void print_summary(const calibration::Campaign& c, const calibration::FitResult&
     std::cout << "  " << std::left << std::setw(28) << x.name << std::right << " " << std::setw(12) << x.value << " "
               << d.unit;
     if (x.interval_low && x.interval_high) std::cout << "   95 % [" << *x.interval_low << ", " << *x.interval_high << "]";
-    else std::cout << "   not identifiable from these data";
+    else if (r.status == "converged") std::cout << "   not identifiable from these data";
+    else std::cout << "   (no interval: the fit did not converge)";
     if (d.scaling == calibration::DatasetOffset::Scaling::kDynamic)
       std::cout << "   (dynamic: at " << d.reference_speed_m_s / kCaptiveFileKnot << " kn, scaled with speed squared)";
     else

@@ -296,13 +296,35 @@ void calibration_section(std::ostringstream& h, const Page& p) {
   const Json& k = p.at("/calibration/constants");
   for (std::size_t i = 0; i < k.size(); ++i) {
     const std::string b = "/calibration/constants/" + std::to_string(i);
-    h << "<tr><td class=\"t\">" << p.str(b + "/name") << "</td><td>" << p.num(b + "/start") << "</td><td>" << p.num(b + "/value")
+    // The value the calibrated ship got: the start for a constant with no effect on the data.
+    const bool no_effect = k[i].value("no_effect", false);
+    h << "<tr><td class=\"t\">" << p.str(b + "/name") << "</td><td>" << p.num(b + "/start") << "</td><td>"
+      << p.num(b + (k[i].contains("calibrated_value") ? "/calibrated_value" : "/value"))
       << "</td><td>" << p.num(b + "/lower") << "</td><td>" << p.num(b + "/upper") << "</td><td>" << p.num(b + "/standard_error")
       << "</td><td>" << p.num(b + "/ci95_low") << "</td><td>" << p.num(b + "/ci95_high") << "</td><td class=\"t\">"
-      << (k[i].value("at_bound", false) ? "at a bound " : "") << (k[i].value("identifiable", true) ? "" : "not identifiable")
+      << (k[i].value("at_bound", false) ? "at a bound " : "")
+      << (no_effect ? "no effect on these data: kept at its start"
+                    : (k[i].value("identifiable", true) ? "" : "not identifiable"))
       << "</td></tr>\n";
   }
-  h << "</table>\n<h3>Correlations</h3>\n<table><tr><th></th>";
+  h << "</table>\n";
+  // The data-set offsets (of the data, not of the ship), when the campaign fitted any.
+  if (p.has("/calibration/offsets") && p.at("/calibration/offsets").is_array() && !p.at("/calibration/offsets").empty()) {
+    const Json* offsets = &p.at("/calibration/offsets");
+    h << "<p>Data-set offsets, fitted with the constants; they belong to the data and are not written into the "
+         "ship. The calibration's fitted predictions (its χ² and its residual table) include them; "
+         "the ship's own predictions elsewhere in this report do not.</p>\n<table><tr><th class=\"t\">offset</th><th class=\"t\">unit</th>"
+         "<th class=\"t\">scaling</th><th>value</th><th>standard error</th><th>interval low</th><th>interval high</th></tr>\n";
+    for (std::size_t i = 0; i < offsets->size(); ++i) {
+      const std::string b = "/calibration/offsets/" + std::to_string(i);
+      h << "<tr><td class=\"t\">" << p.str(b + "/name") << "</td><td class=\"t\">" << p.str(b + "/unit")
+        << "</td><td class=\"t\">" << p.str(b + "/scaling") << "</td><td>" << p.num(b + "/value") << "</td><td>"
+        << p.num(b + "/standard_error") << "</td><td>" << p.num(b + "/ci95_low") << "</td><td>" << p.num(b + "/ci95_high")
+        << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "<h3>Correlations</h3>\n<table><tr><th></th>";
   for (std::size_t i = 0; i < k.size(); ++i) h << "<th>" << p.str("/calibration/constants/" + std::to_string(i) + "/name") << "</th>";
   h << "</tr>\n";
   const Json& corr = p.at("/calibration/correlation");
