@@ -28,16 +28,23 @@ const SimulationModel& model5514() {
   return m;
 }
 
+// The inverse's options for these round trips: the stated noise, one thread so that the counts
+// are bit-reproducible (Ceres sums per thread in a dynamic order).
+InverseOptions options() {
+  InverseOptions o;
+  o.approach_speed_m_s = kSpeed;
+  o.noise_m = kNoise;
+  o.num_threads = 1;
+  return o;
+}
+
 TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
   const SimulationModel& m = model5514();
   ASSERT_EQ(m.ship.forces.hull.model, "dissel");
   const ManoeuvreRun run = test::smooth_random_run(m, kSpeed, 10.0, 100, 1.0, 5);
   ASSERT_TRUE(run.result.completed) << run.result.message;
   const test::RoundTripCase c = test::sample_track(run, kNoise, 2, 20.0, 9);
-  InverseOptions o;
-  o.approach_speed_m_s = kSpeed;
-  o.noise_m = kNoise;
-  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
+  InverseOptions o = options();
   // The discrepancy search with its defaults: on this ship the first weight (100 /rad) leaves
   // the fit below the noise, so the linearised prediction of the weight has to work.
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
@@ -83,10 +90,7 @@ TEST(InverseRoundTrip5514, LongTrackOnACourseUnstableShipIsJudgedOnItsSegments) 
   const SimulationModel& m = model5514();
   const test::RoundTripCase c =
       test::sample_track(test::smooth_random_run(m, kSpeed, 10.0, 600, 1.0, 5), kNoise, 3, 20.0, 9);
-  InverseOptions o;
-  o.approach_speed_m_s = kSpeed;
-  o.noise_m = kNoise;
-  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
+  InverseOptions o = options();
   o.knot_spacing_s = 2.0;
   o.propeller_rps = c.propeller_rps;
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
@@ -117,10 +121,7 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   const ManoeuvreRun run = test::zigzag_run(m, kSpeed, 20, 20, 300, 1.0, 10);
   ASSERT_TRUE(run.result.completed) << run.result.message;
   const test::RoundTripCase c = test::sample_track(run, kNoise, 3, 20.0, 7);
-  InverseOptions o;
-  o.approach_speed_m_s = kSpeed;
-  o.noise_m = kNoise;
-  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
+  InverseOptions o = options();
   o.propeller_rps = c.propeller_rps;
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
   const double rms = test::rms_rudder_error(r, c, 20) / kInvDeg;

@@ -323,20 +323,15 @@ class StallCallback : public ceres::IterationCallback {
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     if (chi2_ <= 0 || it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
     gains_[n_++ % 3] = 2.0 * it.cost_change;
-    if (n_ >= 3 && gains_[0] + gains_[1] + gains_[2] < chi2_) {
-      stalled_ = true;
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    }
-    return ceres::SOLVER_CONTINUE;
+    return n_ >= 3 && gains_[0] + gains_[1] + gains_[2] < chi2_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                                 : ceres::SOLVER_CONTINUE;
   }
-  void reset() { n_ = 0, stalled_ = false; }
-  bool stalled() const { return stalled_; }
+  void reset() { n_ = 0; }
 
  private:
   double chi2_;
   double gains_[3] = {0, 0, 0};
   int n_ = 0;
-  bool stalled_ = false;
 };
 
 // The fit linearised at a solution, for the discrepancy principle's weight: the rows of the
@@ -362,10 +357,9 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> to_eigen(const ceres::CRSMatrix& m)
   return out;
 }
 
-// The parameter step of the linearised fit at smoothing weight w (Gauss-Newton, bounds left
-// out) and the RMS per axis of the predicted position residuals [in units of sigma].
+// The RMS per axis of the position residuals [in units of sigma] predicted after the
+// linearised fit's Gauss-Newton step at smoothing weight w (bounds left out).
 struct LinearisedPrediction {
-  Eigen::VectorXd step;
   double rms = 0;
   bool ok = false;
 };
@@ -377,9 +371,9 @@ LinearisedPrediction predict(const LinearisedFit& f, double w) {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
   LinearisedPrediction out;
   if (ldlt.info() != Eigen::Success) return out;
-  out.step = ldlt.solve(-(f.g_fixed + c2 * f.g_smooth));
-  if (ldlt.info() != Eigen::Success || !out.step.allFinite()) return out;
-  const Eigen::VectorXd r = f.r_pos + f.j_pos * out.step;
+  const Eigen::VectorXd step = ldlt.solve(-(f.g_fixed + c2 * f.g_smooth));
+  if (ldlt.info() != Eigen::Success || !step.allFinite()) return out;
+  const Eigen::VectorXd r = f.r_pos + f.j_pos * step;
   out.rms = r.size() > 0 ? std::sqrt(r.squaredNorm() / double(r.size())) : 0.0;
   out.ok = true;
   return out;
@@ -690,11 +684,13 @@ double rms_without(const Track& track, const std::vector<StateVector<double>>& s
   return in > 0 ? std::sqrt(sum / in) : 0.0;
 }
 
-void fill_resimulation(const SimulationModel& model, const ModelParameters<double>& params, const Track& track,
-                       const Setup& s, const std::vector<Restart>& restarts, const RudderKnots& r,
-                       InverseResult& out) {
-  SegmentPropagation prop;
-  const bool ok = resimulate(model, params, track, s, restarts, r, prop.states);
+// Fills the re-simulated track, the residuals and the outliers from the restarts. Returns the
+// RMS 2-D miss over the fixes that are not outliers (infinity if the propagation diverged).
+double fill_resimulation(const SimulationModel& model, const ModelParameters<double>& params, const Track& track,
+                         const Setup& s, const std::vector<Restart>& restarts, const RudderKnots& r,
+                         InverseResult& out) {
+  std::vector<StateVector<double>> states;
+  const bool ok = resimulate(model, params, track, s, restarts, r, states);
   const std::size_t n = track.size();
   out.sim_x_m.assign(n, 0.0);
   out.sim_y_m = out.sim_heading_rad = out.sim_u_m_s = out.sim_v_m_s = out.sim_r_rad_s = out.sim_roll_rad =
@@ -706,14 +702,14 @@ void fill_resimulation(const SimulationModel& model, const ModelParameters<doubl
     out.status = "poor_fit";
     for (std::size_t i = 0; i < n; ++i) out.sim_x_m[i] = track.x_m[i], out.sim_y_m[i] = track.y_m[i];
     out.rms_track_error_m = out.rms_all_fixes_m = out.max_track_error_m = 0;
-    return;
+    return std::numeric_limits<double>::infinity();
   }
   double sum = 0, sum_all = 0;
   int in = 0;
   out.max_track_error_m = 0;
   out.outliers = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const StateVector<double>& x = prop.states[i];
+    const StateVector<double>& x = states[i];
     out.sim_x_m[i] = x(kX), out.sim_y_m[i] = x(kY), out.sim_heading_rad[i] = x(kYaw);
     out.sim_u_m_s[i] = x(kU), out.sim_v_m_s[i] = x(kV), out.sim_r_rad_s[i] = x(kR), out.sim_roll_rad[i] = x(kRoll);
     out.sim_rudder_rad[i] = r.at(track.time_s[i]);
@@ -734,6 +730,7 @@ void fill_resimulation(const SimulationModel& model, const ModelParameters<doubl
   // track is not followed, and leaving them out would hide it).
   out.rms_track_error_m = 2 * in >= int(n) ? std::sqrt(sum / in) : std::sqrt(sum_all / double(n));
   out.rms_all_fixes_m = std::sqrt(sum_all / double(n));
+  return in > 0 ? std::sqrt(sum / in) : 0.0;
 }
 
 void judge_fit(const Setup& s, InverseResult& out) {
@@ -954,11 +951,8 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     for (int k = 0; k < nk; ++k)
       knots.angle_rad[std::size_t(k)] =
           std::clamp(interpolate_at(track.time_s, qs, t0 + k * spacing), -s.max_angle, s.max_angle);
-    fill_resimulation(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, out);
-    std::vector<StateVector<double>> single;
-    out.rms_single_shooting_m = resimulate(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, single)
-                                    ? rms_without(track, single, out.outlier)
-                                    : std::numeric_limits<double>::infinity();
+    // One shooting is this method's re-simulation itself.
+    out.rms_single_shooting_m = fill_resimulation(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, out);
   } else {
     // ---- Least squares with multiple shooting.
     ProblemData d;
