@@ -659,6 +659,20 @@ Ship ship_with_constants(const Campaign& c, const std::vector<double>& theta) {
   return s;
 }
 
+Ship calibrated_ship(const Campaign& c, const FitResult& r, const std::string& made_by, const std::string& summary_file) {
+  Ship ship = ship_with_constants(c, calibrated_theta(r));
+  ship.notes.push_back("Calibrated by " + made_by + ": see " + summary_file + " for the intervals.");
+  for (const auto& k : r.constants)
+    if (k.no_effect) ship.notes.push_back(k.name + " is not fitted (these data do not depend on it): it keeps its start value.");
+  if (!r.offsets.empty()) {
+    std::string names;
+    for (std::size_t k = 0; k < r.offsets.size(); ++k) names += (k ? ", " : "") + r.offsets[k].name;
+    ship.notes.push_back("Fitted together with data-set offsets (" + names +
+                         ") that belong to the test data, not to the ship: they are in " + summary_file + ", not here.");
+  }
+  return ship;
+}
+
 namespace {
 
 // Runs fn(i) for i in [0, n) on `threads` threads (0: every core). Each index runs once.
@@ -707,7 +721,16 @@ std::string evaluate_case(const CaseSpec& cs, const SimulationModel& model, cons
       return "";
     }
     case CaseSpec::Type::kTurning: {
-      const ManoeuvreRun run = run_turning(model, params, cs.setup, cs.rudder_rad);
+      // A case that asks only for measures taken by 180 deg of heading change (advance,
+      // transfer, tactical diameter, times to 90 and 180 deg) stops a little after 180 deg:
+      // the records up to there, and so those measures, are exactly the full run's.
+      ManoeuvreSetup setup = cs.setup;
+      const bool early = std::all_of(cs.quantities.begin(), cs.quantities.end(), [](const QuantitySpec& q) {
+        return q.key.rfind("advance_", 0) == 0 || q.key.rfind("transfer_", 0) == 0 ||
+               q.key.rfind("tactical_diameter_", 0) == 0 || q.key == "time_to_90_s" || q.key == "time_to_180_s";
+      });
+      if (early) setup.stop_after_heading_change_rad = 190.0 * kDeg;
+      const ManoeuvreRun run = run_turning(model, params, setup, cs.rudder_rad);
       if (!run.result.completed) return where + ": the run did not finish: " + run.result.message;
       const TurningMeasures m = turning_measures(track_samples(run.result), run.execute_time_s, where);
       for (std::size_t k = 0; k < cs.quantities.size(); ++k) {
@@ -761,7 +784,7 @@ Problem make_problem(const Campaign& c) {
   p.constants = c.constants;
   p.fingerprint = c.fingerprint;
   std::vector<std::size_t> offsets;
-  for (const DatasetOffset& d : c.offsets) p.offsets.push_back(OffsetSpec{d.name(), d.unit, {}});
+  for (const DatasetOffset& d : c.offsets) p.offsets.push_back(OffsetSpec{d.name(), d.unit, {}, d.pointer});
   for (const CaseSpec& cs : c.cases) {
     offsets.push_back(p.measurements.size());
     p.groups.push_back(cs.dataset + "/" + cs.name);

@@ -481,25 +481,29 @@ void check_problem(const Problem& problem, const FitOptions& o, const std::strin
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(problem.offsets.size()));
   for (std::size_t k = 0; k < problem.offsets.size(); ++k) {
     const OffsetSpec& off = problem.offsets[k];
+    // Errors name where the input declares the offset (a JSON pointer), or else its name.
+    const std::string at = off.where.empty() ? off.name : off.where;
     if (off.coefficients.size() != n) throw std::logic_error("calibration: offset " + off.name + " without one coefficient per measurement");
     std::size_t touched = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(off.coefficients[i]))
-        throw InputError(source, off.name, "finite offset coefficients", format_number(off.coefficients[i]));
+        throw InputError(source, at, "finite offset coefficients (" + off.name + ")", format_number(off.coefficients[i]));
       touched += off.coefficients[i] != 0.0;
       b(Eigen::Index(i), Eigen::Index(k)) = off.coefficients[i] * problem.measurements[i].weight / problem.measurements[i].uncertainty;
     }
     if (touched < 2)
-      throw InputError(source, off.name,
-                       "an offset that touches at least 2 measurements (with one it absorbs that measurement and the data "
+      throw InputError(source, at,
+                       off.name + ": an offset that touches at least 2 measurements (with one it absorbs that measurement and the data "
                        "cannot determine it apart from the model)",
                        std::to_string(touched) + " measurement" + (touched == 1 ? "" : "s"));
     for (std::size_t j = 0; j < cs.size(); ++j)
-      if (cs[j].name == off.name) throw InputError(source, off.name, "an offset name that no constant has", quoted_name(off.name));
+      if (cs[j].name == off.name) throw InputError(source, at, "an offset name that no constant has", quoted_name(off.name));
     for (std::size_t j = 0; j < k; ++j)
-      if (problem.offsets[j].name == off.name) throw InputError(source, off.name, "each offset once", quoted_name(off.name) + " twice");
+      if (problem.offsets[j].name == off.name) throw InputError(source, at, "each offset once", quoted_name(off.name) + " twice");
   }
   if (b.cols() > 0) {
+    // Unit columns, so that the rank threshold does not depend on the offsets' units.
+    for (Eigen::Index k = 0; k < b.cols(); ++k) b.col(k) /= b.col(k).norm();
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(b);
     qr.setThreshold(1e-10);
     if (qr.rank() < b.cols())
@@ -647,12 +651,25 @@ Identifiability diagnose(const Eigen::MatrixXd& jac, const std::vector<std::stri
   return id;
 }
 
-// Pseudo-inverse of J^T J over the directions with s_k > rcond s_max; `free_direction` marks
-// each constant that takes part in a dropped direction (or has no effect at all).
+// Pseudo-inverse of J^T J over the directions with s_k > rcond s_max of the column-scaled
+// Jacobian J D^-1 (D the column norms, so that the threshold does not depend on the
+// constants' units): (J^T J)^+ = D^-1 ((J D^-1)^T (J D^-1))^+ D^-1. `free_direction` marks each
+// constant that takes part in a dropped direction (or has no effect at all: a zero column).
 Eigen::MatrixXd normal_pseudo_inverse(const Eigen::MatrixXd& jac, std::vector<bool>& free_direction) {
   const Eigen::Index p = jac.cols();
   free_direction.assign(std::size_t(p), false);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac, Eigen::ComputeThinU | Eigen::ComputeFullV);
+  Eigen::VectorXd d = jac.colwise().norm().transpose();
+  const double dmax = p ? d.maxCoeff() : 0.0;
+  Eigen::MatrixXd a = jac;
+  for (Eigen::Index j = 0; j < p; ++j) {
+    if (d(j) > 1e-12 * dmax && d(j) > 0.0) {
+      a.col(j) /= d(j);
+    } else {
+      a.col(j).setZero();  // no effect: outside every kept direction
+      d(j) = 1.0;
+    }
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeFullV);
   const Eigen::VectorXd s = svd.singularValues();
   const Eigen::MatrixXd v = svd.matrixV();
   const double smax = s.size() ? s(0) : 0.0;
@@ -666,7 +683,8 @@ Eigen::MatrixXd normal_pseudo_inverse(const Eigen::MatrixXd& jac, std::vector<bo
         if (std::abs(v(j, k)) > 1e-6) free_direction[std::size_t(j)] = true;
     }
   }
-  return c;
+  const Eigen::VectorXd dinv = d.cwiseInverse();
+  return dinv.asDiagonal() * c * dinv.asDiagonal();
 }
 
 }  // namespace

@@ -290,7 +290,7 @@ TEST(Offsets, ProjectionEqualsFittingTheOffsetAsAConstant) {
   Problem base = decay_problem(2.0, 0.7, 0.05, noise);
   for (auto& m : base.measurements) m.measured += 0.3;  // the offset
   Problem projected = base;
-  projected.offsets = {OffsetSpec{"c", "1", std::vector<double>(8, 1.0)}};
+  projected.offsets = {OffsetSpec{"c", "1", std::vector<double>(8, 1.0), ""}};
   Problem explicit_c = base;
   explicit_c.constants.push_back({"c", -2.0, 2.0, 0.0});
   auto model = base.predict;
@@ -575,12 +575,52 @@ TEST(BadInput, ProblemOffsetsThatTheDataCannotDetermine) {
   Problem p = base;
   std::vector<double> one(8, 0.0);
   one[3] = 1.0;
-  p.offsets = {OffsetSpec{"y offset", "1", one}};
+  p.offsets = {OffsetSpec{"y offset", "1", one, ""}};
   EXPECT_THROW(fit(p, o, "x"), InputError);  // touches one measurement
-  p.offsets = {OffsetSpec{"first", "1", std::vector<double>(8, 1.0)}, OffsetSpec{"second", "1", std::vector<double>(8, 2.0)}};
+  p.offsets = {OffsetSpec{"first", "1", std::vector<double>(8, 1.0), ""}, OffsetSpec{"second", "1", std::vector<double>(8, 2.0), ""}};
   EXPECT_THROW(fit(p, o, "x"), InputError);  // two offsets the data cannot tell apart
-  p.offsets = {OffsetSpec{"a", "1", std::vector<double>(8, 1.0)}};
+  p.offsets = {OffsetSpec{"a", "1", std::vector<double>(8, 1.0), ""}};
   EXPECT_THROW(fit(p, o, "x"), InputError);  // named like a constant
+}
+
+// An offset's error names where the input declares it (the campaign's JSON pointer).
+TEST(BadInput, OffsetErrorsNameTheirPointer) {
+  Normal noise(8);
+  Problem p = decay_problem(2.0, 0.7, 0.05, noise);
+  std::vector<double> one(8, 0.0);
+  one[3] = 1.0;
+  p.offsets = {OffsetSpec{"y offset", "1", one, "/data/2/fit_offsets/1"}};
+  try {
+    fit(p, quiet_local(), "campaign.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("campaign.json"), std::string::npos) << m;
+    EXPECT_NE(m.find("/data/2/fit_offsets/1"), std::string::npos) << m;
+    EXPECT_NE(m.find("y offset"), std::string::npos) << m;
+  }
+}
+
+// The intervals do not depend on a constant's units: the decay rate declared in units 1e12
+// times smaller (its Jacobian column 1e12 times shorter than the amplitude's, beyond an
+// unscaled pseudo-inverse's 1e-8 threshold) gets the same interval, scaled.
+TEST(Intervals, IndependentOfTheConstantsUnits) {
+  Normal noise(31);
+  const Problem p = decay_problem(2.0, 0.7, 0.05, noise);
+  Problem q = p;
+  const double k = 1e12;
+  q.constants[1] = {"b_in_small_units", 0.01 * k, 3.0 * k, 0.5 * k};
+  q.predict = [&p, k](const std::vector<double>& th) { return p.predict({th[0], th[1] / k}); };
+  FitOptions o = quiet_local();
+  o.interval_basis = "stated";
+  const FitResult a = fit(p, o, "decay"), b = fit(q, o, "decay");
+  ASSERT_EQ(a.status, "converged") << a.message;
+  ASSERT_EQ(b.status, "converged") << b.message;
+  ASSERT_TRUE(a.constants[1].standard_error && b.constants[1].standard_error);
+  EXPECT_TRUE(b.constants[1].identifiable);
+  EXPECT_NEAR(b.constants[1].value / k, a.constants[1].value, 1e-6);
+  EXPECT_NEAR(*b.constants[1].standard_error / k / *a.constants[1].standard_error, 1.0, 1e-3);
+  EXPECT_NEAR(*b.constants[0].standard_error / *a.constants[0].standard_error, 1.0, 1e-3);
 }
 
 TEST(BadInput, NanObjectiveIsFlaggedNotFatal) {

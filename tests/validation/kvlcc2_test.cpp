@@ -51,6 +51,41 @@ TEST(Kvlcc2, PortTurningCircleMatchesTheFreeRunningTestWithinFivePercent) {
   EXPECT_GT(*m.speed_loss_ratio, 0.2);
 }
 
+// A turn stopped a little after 180 deg of heading change (what the calibration does when it
+// wants only the advance, transfer and tactical diameter) gives exactly the full run's records
+// up to there, and so exactly its measures, in a fraction of the time.
+TEST(Kvlcc2, TurnStoppedAfter180DegreesKeepsTheEarlyMeasuresExactly) {
+  const SimulationModel model = kvlcc2();
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.duration_s = 300.0;
+  setup.integrator.time_step_s = 0.1;
+  const ManoeuvreRun full = run_turning(model, model.parameters, setup, 35.0 * kDeg);
+  setup.stop_after_heading_change_rad = 190.0 * kDeg;
+  const ManoeuvreRun part = run_turning(model, model.parameters, setup, 35.0 * kDeg);
+  ASSERT_TRUE(full.result.completed && part.result.completed) << part.result.message;
+  EXPECT_FALSE(full.result.stopped_early);
+  EXPECT_TRUE(part.result.stopped_early);
+  const auto& pr = part.result.records;
+  ASSERT_GT(pr.size(), 2u);
+  ASSERT_LT(pr.size(), full.result.records.size() / 2);
+  const double psi0 = pr.front().state(kYaw);
+  // It ends at the first record past 190 deg.
+  EXPECT_GT(std::abs(pr.back().state(kYaw) - psi0), 190.0 * kDeg);
+  EXPECT_LE(std::abs(pr[pr.size() - 2].state(kYaw) - psi0), 190.0 * kDeg);
+  for (std::size_t i = 0; i < pr.size(); ++i) {
+    ASSERT_EQ(pr[i].time_s, full.result.records[i].time_s);
+    ASSERT_EQ(pr[i].state, full.result.records[i].state) << "record " << i;
+  }
+  const TurningMeasures a = turning_measures(track_samples(full.result), full.execute_time_s, "full");
+  const TurningMeasures b = turning_measures(track_samples(part.result), part.execute_time_s, "part");
+  ASSERT_TRUE(a.tactical_diameter_m && b.tactical_diameter_m && b.advance_m && b.transfer_m && b.time_to_180_s);
+  EXPECT_EQ(*a.tactical_diameter_m, *b.tactical_diameter_m);
+  EXPECT_EQ(*a.advance_m, *b.advance_m);
+  EXPECT_EQ(*a.transfer_m, *b.transfer_m);
+  EXPECT_EQ(*a.time_to_180_s, *b.time_to_180_s);
+}
+
 TEST(Kvlcc2, SelfPropelledStraightRunHoldsCourseSpeedAndAttitude) {
   const SimulationModel model = kvlcc2();
   const double rps = self_propulsion_rps(model, model.parameters, 1.1725);

@@ -93,21 +93,9 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     write_file_atomic(o->out_dir + "/summary.json", calibration::summary_json(c, problem, r).dump(2) + "\n");
     write_file_atomic(o->out_dir + "/residuals.csv", calibration::residuals_csv(c, problem, r));
     if (r.status == "converged") {
-      // A constant with no effect on any measurement was not fitted, whatever value the
-      // optimiser left it at: the calibrated ship keeps its start (the declared value;
-      // calibration::calibrated_theta decides it). The data-set offsets are not the ship's.
-      const std::vector<double> theta = calibration::calibrated_theta(r);
-      Ship ship = calibration::ship_with_constants(c, theta);
-      ship.notes.push_back("Calibrated by dissel calibrate " + o->campaign_path + ": see summary.json for the intervals.");
-      for (const auto& k : r.constants)
-        if (k.no_effect)
-          ship.notes.push_back(k.name + " is not fitted (these data do not depend on it): it keeps its start value.");
-      if (!r.offsets.empty()) {
-        std::string names;
-        for (std::size_t k = 0; k < r.offsets.size(); ++k) names += (k ? ", " : "") + r.offsets[k].name;
-        ship.notes.push_back("Fitted together with data-set offsets (" + names +
-                             ") that belong to the test data, not to the ship: they are in summary.json, not here.");
-      }
+      // A constant with no effect on any measurement keeps its start (calibration::calibrated_theta);
+      // the data-set offsets are not the ship's (the notes say so).
+      const Ship ship = calibration::calibrated_ship(c, r, "dissel calibrate " + o->campaign_path, "summary.json");
       write_file_atomic(o->out_dir + "/ship-calibrated.json", ship_to_json(ship, std::filesystem::absolute(o->out_dir)) + "\n");
     }
     if (!fo.checkpoint_path.empty() && !o->keep_checkpoint && r.status == "converged")

@@ -741,7 +741,7 @@ int run_report(const ReportOptions& o) {
       if (r.status == "converged") {
         // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
         const std::vector<double> theta = calibration::calibrated_theta(r);
-        ship = calibration::ship_with_constants(*cal, theta);
+        ship = calibration::calibrated_ship(*cal, r, "dissel report (calibration " + c.calibration_file + ")", "report.json (/calibration)");
         for (std::size_t k = 0; k < r.constants.size(); ++k) fitted.emplace_back(pointer_of_constant(r.constants[k].name), theta[k]);
         // Also every number the fit changed, whatever its constant's name.
         const Json before = Json::parse(ship_to_json(cal->ship)).flatten(), after = Json::parse(ship_to_json(*ship)).flatten();

@@ -136,6 +136,14 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
     if (std::abs(t - next_output) < 1e-9 || t >= t_end - 1e-9) {
       record(t);
       next_output += out_dt;
+      if (setup.stop_after && t < t_end - 1e-9 && setup.stop_after(result.records.back())) {
+        result.completed = true;
+        result.stopped_early = true;
+        std::ostringstream m;
+        m << "completed early at t = " << t << " s (the caller's stop condition)";
+        result.message = m.str();
+        return result;
+      }
     }
   }
   result.completed = true;

@@ -1,6 +1,8 @@
 #include "dissel/manoeuvres/manoeuvres.h"
 
 #include <cmath>
+#include <functional>
+#include <optional>
 
 #include "dissel/core/error.h"
 
@@ -17,9 +19,10 @@ double approach_rps(const SimulationModel& model, const ModelParameters<double>&
 
 ManoeuvreRun run(const SimulationModel& model, const ModelParameters<double>& params,
                  const ManoeuvreSetup& setup, RudderProgram& rudder, double execute_time,
-                 double duration) {
+                 double duration, std::function<bool(const SimulationRecord&)> stop_after = {}) {
   ManoeuvreRun out;
   SimulationSetup s;
+  s.stop_after = std::move(stop_after);
   s.initial_state = rest_state(model, setup.approach_speed_m_s, setup.initial_heading_rad);
   s.propeller_rps = approach_rps(model, params, setup, out.propeller_rps_solved);
   s.duration_s = duration;
@@ -36,7 +39,20 @@ ManoeuvreRun run(const SimulationModel& model, const ModelParameters<double>& pa
 ManoeuvreRun run_turning(const SimulationModel& model, const ModelParameters<double>& params,
                          const ManoeuvreSetup& setup, double rudder_rad) {
   StepRudder rudder(setup.approach_time_s, rudder_rad);
-  return run(model, params, setup, rudder, setup.approach_time_s, setup.approach_time_s + setup.duration_s);
+  std::function<bool(const SimulationRecord&)> stop;
+  if (setup.stop_after_heading_change_rad) {
+    const double limit = *setup.stop_after_heading_change_rad, execute = setup.approach_time_s;
+    // The heading at the last record before the execute; the state's heading is continuous.
+    stop = [limit, execute, psi0 = std::optional<double>()](const SimulationRecord& r) mutable {
+      if (r.time_s <= execute + 1e-9 || !psi0) {
+        if (r.time_s <= execute + 1e-9) psi0 = r.state(kYaw);
+        return false;
+      }
+      return std::abs(r.state(kYaw) - *psi0) > limit;
+    };
+  }
+  return run(model, params, setup, rudder, setup.approach_time_s, setup.approach_time_s + setup.duration_s,
+             std::move(stop));
 }
 
 ManoeuvreRun run_zigzag(const SimulationModel& model, const ModelParameters<double>& params,

@@ -112,6 +112,14 @@ Problem make_problem(const Campaign& campaign);
 // The ship with the constants theta in place (ship.constants and the pointer targets).
 Ship ship_with_constants(const Campaign& campaign, const std::vector<double>& theta);
 
+// The calibrated ship of a converged fit: calibrated_theta(result) in place, and notes that
+// say how it was made (`made_by`, e.g. "dissel calibrate calibration/5514.json"), where the
+// intervals are (`summary_file`, e.g. "summary.json"), which constants the data did not reach
+// (they keep their start) and which data-set offsets were fitted beside the constants (they
+// belong to the data and stay in the summary).
+Ship calibrated_ship(const Campaign& campaign, const FitResult& result, const std::string& made_by,
+                     const std::string& summary_file);
+
 // The outputs of `dissel calibrate`.
 nlohmann::json summary_json(const Campaign& campaign, const Problem& problem, const FitResult& result);
 std::string residuals_csv(const Campaign& campaign, const Problem& problem, const FitResult& result);

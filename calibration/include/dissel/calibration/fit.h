@@ -60,6 +60,7 @@ struct OffsetSpec {
   std::string name;  // "captive sway_kN offset"
   std::string unit;  // of beta: "kN", "kN m"
   std::vector<double> coefficients;  // one per measurement
+  std::string where;  // where the input declares it ("/data/0/fit_offsets/1"); errors name it
 };
 
 struct Problem {

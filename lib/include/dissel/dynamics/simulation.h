@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,7 @@ struct SimulationRecord {
 struct SimulationResult {
   std::vector<SimulationRecord> records;
   bool completed = false;
+  bool stopped_early = false;  // completed, ended by SimulationSetup::stop_after before the duration
   std::string message;  // why it stopped early: the time and the state at divergence
   int steps = 0, rejected_steps = 0, rhs_evaluations = 0;
 };
@@ -85,6 +87,10 @@ struct SimulationSetup {
   double duration_s = 600.0;
   double output_interval_s = 1.0;
   IntegratorOptions integrator;
+  // Optional: ends the run (completed, stopped_early) as soon as it returns true for a new
+  // output record, when the caller has what it needs. The records up to there are exactly
+  // those of the full run.
+  std::function<bool(const SimulationRecord&)> stop_after;
 };
 
 SimulationResult simulate(const SimulationModel& model, const ModelParameters<double>& params,

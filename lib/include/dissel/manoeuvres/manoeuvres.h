@@ -21,6 +21,10 @@ struct ManoeuvreSetup {
   double duration_s = 600.0;           // after the execute
   double output_interval_s = 0.5;
   IntegratorOptions integrator;
+  // Turning circles only: end the run at the first output record after the heading has
+  // changed by more than this since the execute (e.g. a little over 180 deg when only the
+  // advance, transfer and tactical diameter are wanted). Unset: the whole duration.
+  std::optional<double> stop_after_heading_change_rad;
 };
 
 struct ManoeuvreRun {
