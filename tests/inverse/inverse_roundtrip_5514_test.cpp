@@ -137,6 +137,19 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   // Measured 4.0 deg RMS on a history of +-20 deg (docs/inverse.md: the 1 deg is not
   // met on a zigzag); the bound holds that with a margin and well below the history's size.
   EXPECT_LT(rms, 6.0);
+  // With what the user knows of a zigzag: orders held between moves, the approach amidships.
+  InverseOptions h = o;
+  h.rudder_prior = InverseOptions::RudderPrior::kHeld;
+  h.initial_rudder_rad = 0.0;
+  const InverseResult rh = invert_track(m, m.parameters, c.track, h);
+  const double hrms = test::rms_rudder_error(rh, c, 20) / kInvDeg;
+  std::cout << "5514 zigzag 20/20, held prior, rudder 0 at the start: rudder RMS error " << hrms << " deg, track RMS "
+            << rh.rms_track_error_m << " m, iterations " << rh.iterations << ", status " << rh.status << "\n";
+  EXPECT_TRUE(rh.converged) << rh.termination;
+  EXPECT_EQ(rh.outliers, 3);
+  EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
+  EXPECT_LT(hrms, 2.2);  // measured 1.65 deg
+  EXPECT_LT(hrms, 0.5 * rms);
   o.method = InverseOptions::Method::kQuasiSteady;
   const InverseResult q = invert_track(m, m.parameters, c.track, o);
   const double qrms = test::rms_rudder_error(q, c, 20) / kInvDeg;

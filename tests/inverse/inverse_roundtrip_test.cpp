@@ -51,7 +51,7 @@ InverseOptions options() {
   InverseOptions o;
   o.approach_speed_m_s = test::kKvlcc2SpeedMs;
   o.noise_m = 0.5;
-  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
+  o.num_threads = 1;
   return o;
 }
 
@@ -183,6 +183,60 @@ TEST(InverseRoundTrip, HeadingFixesSharpenTheRudderOfAZigzag) {
   EXPECT_LT(eb, 0.6 * ea);
   EXPECT_LT(eb, 3.0);
   EXPECT_LT(b.rms_track_error_m, 1.5 * noise_m() * std::sqrt(2.0));
+}
+
+// A zigzag's rudder is held between moves, and its approach is run with the rudder amidships:
+// with the total-variation prior ("held") and that first angle given, the rudder comes back
+// within 2 deg from positions alone (6.2 deg with the defaults, which know neither), and
+// within the 1 deg RMS with a 0.2 deg gyro (docs/inverse.md).
+TEST(InverseRoundTrip, HeldPriorAndAKnownStartRecoverAZigzag) {
+  const auto& m = fx().model;
+  const ManoeuvreRun run = test::zigzag_run(m, test::kKvlcc2SpeedMs, 20, 20, 200, 1.0, 10);
+  ASSERT_TRUE(run.result.completed);
+  const test::RoundTripCase plain = test::sample_track(run, noise_m(), 3, 20.0, 7);
+  test::RoundTripCase gyro = plain;
+  std::mt19937 gen(21);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < gyro.track.size(); ++i)
+    gyro.track.heading_rad.push_back(run.result.records[i].state(kYaw) + 0.2 * kInvDeg * unit(gen));
+  InverseOptions o = options();
+  const InverseResult def = invert_track(m, m.parameters, plain.track, o);
+  o.rudder_prior = InverseOptions::RudderPrior::kHeld;
+  o.initial_rudder_rad = 0.0;
+  const InverseResult a = invert_track(m, m.parameters, plain.track, o);
+  o.heading_noise_rad = 0.2 * kInvDeg;
+  const InverseResult b = invert_track(m, m.parameters, gyro.track, o);
+  const double e0 = test::rms_rudder_error(def, plain, kTail) / kInvDeg;
+  const double ea = test::rms_rudder_error(a, plain, kTail) / kInvDeg, eb = test::rms_rudder_error(b, gyro, kTail) / kInvDeg;
+  report("zigzag 20/20, defaults", def, e0);
+  report("zigzag 20/20, held prior, rudder 0 at the start", a, ea);
+  report("zigzag 20/20, the same with 0.2 deg headings", b, eb);
+  for (const InverseResult* r : {&a, &b}) {
+    EXPECT_TRUE(r->converged) << r->termination;
+    EXPECT_EQ(r->outliers, 3);
+    EXPECT_LT(r->rms_track_error_m, 1.5 * noise_m() * std::sqrt(2.0));
+  }
+  EXPECT_LT(ea, 2.5);        // measured 1.95 deg
+  EXPECT_LT(ea, 0.5 * e0);   // against 4.2 deg
+  EXPECT_LT(eb, 1.0);        // the bound; measured 0.67 deg
+}
+
+// The steady-start prior (default) against none, on the smooth history: the first knots and the
+// initial sway and yaw rate no longer trade against each other (measured 2.3 -> 1.3 deg).
+TEST(InverseRoundTrip, SteadyStartSharpensTheStartOfASmoothHistory) {
+  const auto& m = fx().model;
+  const ManoeuvreRun run = test::smooth_random_run(m, test::kKvlcc2SpeedMs, 15.0, 200, 1.0, 11);
+  ASSERT_TRUE(run.result.completed);
+  const test::RoundTripCase c = test::sample_track(run, noise_m(), 3, 20.0, 13);
+  InverseOptions o = options();
+  const InverseResult steady = invert_track(m, m.parameters, c.track, o);
+  o.steady_start = false;
+  const InverseResult free = invert_track(m, m.parameters, c.track, o);
+  const double es = test::rms_rudder_error(steady, c, kTail) / kInvDeg, ef = test::rms_rudder_error(free, c, kTail) / kInvDeg;
+  report("smooth random, steady start", steady, es);
+  report("smooth random, free start", free, ef);
+  EXPECT_LT(es, 0.75 * ef);
+  EXPECT_LT(es, 1.6);
 }
 
 }  // namespace

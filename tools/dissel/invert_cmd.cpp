@@ -28,9 +28,10 @@ namespace {
 using Json = nlohmann::json;
 
 struct InvertOptions {
-  std::string ship_path, track_path, out_dir, method = "least-squares";
+  std::string ship_path, track_path, out_dir, method = "least-squares", rudder_prior = "smooth";
   std::optional<double> speed_kn, speed_m_s, propeller_rps, noise_m, knot_spacing_s, segment_s, time_step_s,
-      smoothing_weight;
+      smoothing_weight, initial_rudder_deg;
+  bool unsteady_start = false;
   double heading_noise_deg = 1.0, speed_noise_m_s = 0.05;
   double function_tolerance = 1e-8, stall_chi2 = 1.0;
   int threads = 0;
@@ -112,6 +113,9 @@ Json summary_json(const InvertOptions& o, const Ship& ship, const InverseResult&
               {"active_limits", limits},
               {"smoothing_weight_1_rad", r.smoothing_weight},
               {"smoothing_choice", r.smoothing_choice},
+              {"rudder_prior", o.rudder_prior},
+              {"steady_start", !o.unsteady_start},
+              {"initial_rudder_deg", o.initial_rudder_deg ? Json(*o.initial_rudder_deg) : Json(nullptr)},
               {"knot_spacing_s", r.knot_spacing_s},
               {"knots", r.knot_time_s.size()},
               {"segment_s", r.segment_s},
@@ -161,6 +165,13 @@ int run(const InvertOptions& o) {
   io.segment_s = o.segment_s;
   io.time_step_s = o.time_step_s;
   io.smoothing_weight = o.smoothing_weight;
+  io.rudder_prior = o.rudder_prior == "held" ? InverseOptions::RudderPrior::kHeld : InverseOptions::RudderPrior::kSmooth;
+  io.steady_start = !o.unsteady_start;
+  if (o.initial_rudder_deg) {
+    if (!std::isfinite(*o.initial_rudder_deg) || std::abs(*o.initial_rudder_deg) > 90.0)
+      throw InputError("command line", "--initial-rudder-deg", "a finite angle within +-90 deg", csv_number(*o.initial_rudder_deg));
+    io.initial_rudder_rad = *o.initial_rudder_deg * kDeg;
+  }
   io.heading_noise_rad = o.heading_noise_deg * kDeg;
   io.speed_noise_m_s = o.speed_noise_m_s;
   io.num_threads = o.threads;
@@ -220,7 +231,17 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
   sub->add_option("--segment-s", o->segment_s, "Multiple-shooting segment length [s] (default 10 knot spacings)");
   sub->add_option("--time-step-s", o->time_step_s, "RK4 step bound [s] (default from the stiffest mode)");
   sub->add_option("--smoothing-weight", o->smoothing_weight,
-                  "Weight of the rudder's second differences [1/rad] (default: discrepancy principle)");
+                  "Weight of the rudder prior [1/rad] (default: discrepancy principle)");
+  sub->add_option("--rudder-prior", o->rudder_prior,
+                  "smooth (default: second differences, an autopilot or a smooth history) or held (total "
+                  "variation: holds joined by moves, as in zigzags, turning circles and a helmsman's steps)")
+      ->check(CLI::IsMember({"smooth", "held"}));
+  sub->add_option("--initial-rudder-deg", o->initial_rudder_deg,
+                  "The rudder angle at the first fix when known (0 for a standard manoeuvre's approach), held within "
+                  "0.5 deg [deg]");
+  sub->add_flag("--unsteady-start", o->unsteady_start,
+                "The track does not start from a steady condition (cut from the middle of a manoeuvre): no "
+                "steady-start prior");
   sub->add_option("--heading-noise-deg", o->heading_noise_deg, "Heading noise when the track has heading_deg [deg]");
   sub->add_option("--speed-noise-m-s", o->speed_noise_m_s, "Speed noise when the track has speed_m_s [m/s]");
   sub->add_option("--threads", o->threads, "Threads for Ceres (default 0: all cores)");

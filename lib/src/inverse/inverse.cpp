@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cstdlib>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -119,6 +120,14 @@ double huber1(double a, double r, double& g) {
 
 // Fixes further than this many sigma from the fit are left out of the discrepancy (outliers).
 constexpr double kDiscrepancyCut = 4.0;
+// The steady start's sigma, in degrees of rudder: the sway and yaw accelerations that this
+// much rudder gives at the approach.
+constexpr double kSteadyStartDeg = 1.0;
+// The sigma of a given rudder angle at the first fix (InverseOptions::initial_rudder_rad).
+constexpr double kInitialRudderSigma = 0.5 * 3.14159265358979323846 / 180.0;
+// The Huber corner of the total-variation prior (RudderPrior::kHeld): knot steps below it
+// are penalised quadratically [rad].
+constexpr double kVariationEps = 0.25 * 3.14159265358979323846 / 180.0;
 
 struct Segment {
   int first_fix = 0, last_fix = 0;  // inclusive; last_fix is the next segment's first
@@ -286,6 +295,26 @@ struct SmoothnessCost {
   }
 };
 
+// The total variation of the angle, Huber-smoothed: r^2 = w^2 H(d) for the knot step d, with
+// H(d) = d^2 for |d| <= eps and 2 eps |d| - eps^2 beyond (an L1 penalty on the moves, so that
+// holds stay flat and a move costs its size, whatever its shape). r scales with w, as the
+// second differences do, so the discrepancy search's linearisation holds for both.
+struct VariationCost {
+  const double* weight;
+  double eps;
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* r) const {
+    const T d = b[0] - a[0];
+    if (std::abs(value_of(d)) <= eps) {
+      r[0] = T(*weight) * d;
+    } else {
+      const T m = sqrt(T(2.0 * eps) * (value_of(d) > 0 ? d : -d) - T(eps * eps));
+      r[0] = T(*weight) * (value_of(d) > 0 ? m : -m);
+    }
+    return true;
+  }
+};
+
 // The steering gear's rate limit as a one-sided penalty on each knot interval.
 struct RateCost {
   double limit, weight;
@@ -298,6 +327,57 @@ struct RateCost {
     } else {
       r[0] = T(weight) * (value_of(d) > 0 ? d - T(limit) : -d - T(limit));
     }
+    return true;
+  }
+};
+
+// A steady start: the sway and yaw accelerations at the first fix, from the right-hand side
+// at the first segment's initial state and the first knot's angle, are zero within sigma
+// (InverseOptions::steady_start). Without it the first knots and the initial sway and yaw
+// rate trade against each other: a rudder held from the start, with an initial state that
+// hides its effect, fits a straight approach as well as the true amidships rudder does.
+class SteadyStartCost : public ceres::SizedCostFunction<2, kNs, 1> {
+ public:
+  SteadyStartCost(const SimulationModel& m, const ModelParameters<double>& p, double rps, double sigma_v_dot,
+                  double sigma_r_dot)
+      : rhs_(m, p, rps), inv_{1.0 / sigma_v_dot, 1.0 / sigma_r_dot} {}
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    StateVector<double> x = StateVector<double>::Zero();
+    for (int i = 0; i < kNs; ++i) x(i) = p[0][i];
+    const double delta = p[1][0];
+    x(kRudder) = delta;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int rows[2] = {kV, kR};
+    if (!jacobians) {
+      const Vec12 f = rhs_.value(x, delta);
+      for (int k = 0; k < 2; ++k) residuals[k] = f(rows[k]) * inv_[k];
+    } else {
+      Mat12 a;
+      Vec12 b;
+      const Vec12 f = rhs_.jacobian(x, delta, a, b);
+      for (int k = 0; k < 2; ++k) {
+        residuals[k] = f(rows[k]) * inv_[k];
+        if (jacobians[0])
+          for (int i = 0; i < kNs; ++i) jacobians[0][k * kNs + i] = a(rows[k], i) * inv_[k];
+        if (jacobians[1]) jacobians[1][k] = b(rows[k]) * inv_[k];
+      }
+    }
+    for (int k = 0; k < 2; ++k)
+      if (!std::isfinite(residuals[k])) return false;
+    return true;
+  }
+
+ private:
+  mutable Rhs rhs_;
+  double inv_[2];
+  mutable std::mutex mutex_;
+};
+
+struct KnotPriorCost {
+  double mean, inv_sigma;
+  template <typename T>
+  bool operator()(const T* a, T* r) const {
+    r[0] = (a[0] - T(mean)) * T(inv_sigma);
     return true;
   }
 };
@@ -1015,10 +1095,17 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       if (!seg.last) blocks.push_back(states[g + 1].data());
       seg_ids.push_back(problem.AddResidualBlock(new SegmentCost(d, int(g)), nullptr, blocks));
     }
-    for (int k = 1; k + 1 < nk; ++k)
-      smooth_ids.push_back(problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<SmoothnessCost, 1, 1, 1, 1>(new SmoothnessCost{&weight}), nullptr, &knots.angle_rad[std::size_t(k - 1)], &knots.angle_rad[std::size_t(k)],
-          &knots.angle_rad[std::size_t(k + 1)]));
+    if (o.rudder_prior == InverseOptions::RudderPrior::kSmooth) {
+      for (int k = 1; k + 1 < nk; ++k)
+        smooth_ids.push_back(problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<SmoothnessCost, 1, 1, 1, 1>(new SmoothnessCost{&weight}), nullptr,
+            &knots.angle_rad[std::size_t(k - 1)], &knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k + 1)]));
+    } else {
+      for (int k = 0; k + 1 < nk; ++k)
+        smooth_ids.push_back(problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<VariationCost, 1, 1, 1>(new VariationCost{&weight, kVariationEps}), nullptr,
+            &knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k + 1)]));
+    }
     if (s.max_rate > 0) {
       const double step_limit = s.max_rate * spacing;
       for (int k = 0; k + 1 < nk; ++k)
@@ -1050,6 +1137,29 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       prior->inv_sigma(kR) = 1.0 / (0.5 * v / lpp);
       other_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, kNs, kNs>(prior),
                                                    nullptr, states[0].data()));
+    }
+    if (o.initial_rudder_rad) {
+      // The rudder at the first fix, when the user knows it (a standard manoeuvre's approach
+      // with the rudder amidships): a prior of kInitialRudderSigma on the first knot.
+      auto* first = new KnotPriorCost{*o.initial_rudder_rad, 1.0 / kInitialRudderSigma};
+      other_ids.push_back(problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KnotPriorCost, 1, 1>(first), nullptr,
+                                                   &knots.angle_rad[0]));
+    }
+    if (o.steady_start) {
+      // Sigmas: the sway and yaw accelerations that kSteadyStartDeg of rudder gives at the
+      // approach, straight ahead (the ship's own scale: on the KVLCC2 a held 20 deg from the
+      // start with a compensating initial state is about 20 of them).
+      Rhs at_rest(model, params, s.rps);
+      StateVector<double> x = rest_state(model, v, 0.0);
+      x(kRudder) = 0.0;
+      Mat12 a;
+      Vec12 b;
+      at_rest.jacobian(x, 0.0, a, b);
+      const double per = kSteadyStartDeg * kDeg;
+      const double sv = std::max(std::abs(b(kV)) * per, 1e-3 * v * v / lpp);
+      const double sr = std::max(std::abs(b(kR)) * per, 1e-3 * v * v / (lpp * lpp));
+      other_ids.push_back(problem.AddResidualBlock(new SteadyStartCost(model, params, s.rps, sv, sr), nullptr,
+                                                   states[0].data(), &knots.angle_rad[0]));
     }
 
     ceres::Solver::Options so;

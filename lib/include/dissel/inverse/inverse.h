@@ -27,6 +27,20 @@ struct InverseOptions {
   std::optional<double> segment_s;       // multiple-shooting segment length (default 10 knots)
   std::optional<double> time_step_s;     // RK4 step bound (default from the stiffest mode)
   std::optional<double> smoothing_weight;  // fixed weight instead of the discrepancy search
+  // The prior on the rudder history (docs/inverse.md): kSmooth, second differences of the
+  // angle (an autopilot, a smooth history); kHeld, the total variation of the angle (a
+  // Huber-smoothed L1 of its first differences): holds joined by moves, as when orders are
+  // held (zigzags, turning circles, a helmsman's steps), the moves kept within the gear's
+  // rate by the rate penalty.
+  enum class RudderPrior { kSmooth, kHeld } rudder_prior = RudderPrior::kSmooth;
+  // The track starts from a steady condition (a straight approach or a steady turn): the
+  // sway and yaw accelerations at the first fix are zero within a tenth of their
+  // non-dimensional scale. Off for a track cut from the middle of a manoeuvre.
+  bool steady_start = true;
+  // The rudder angle at the first fix when it is known (a zigzag's or a turning circle's
+  // approach with the rudder amidships: 0), held within 0.5 deg. A track of positions cannot
+  // tell it apart from a steady crabbing approach with the rudder over (docs/inverse.md).
+  std::optional<double> initial_rudder_rad;
   double heading_noise_rad = 0.0174532925199432958;  // 1 deg, when the track has headings
   double speed_noise_m_s = 0.05;                      // when the track has speeds
   double huber_threshold = 3.0;          // in standard deviations
