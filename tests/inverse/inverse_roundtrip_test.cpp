@@ -51,7 +51,7 @@ InverseOptions options() {
   InverseOptions o;
   o.approach_speed_m_s = test::kKvlcc2SpeedMs;
   o.noise_m = 0.5;
-  o.num_threads = 1;
+  o.num_threads = 1;  // bit-reproducible (Ceres sums per thread in a dynamic order)
   return o;
 }
 
