@@ -134,8 +134,8 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_EQ(r.outliers, 3);
   EXPECT_LT(r.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
-  // Measured 4.0 deg RMS on a history of +-20 deg (docs/inverse.md: the 1 deg is not
-  // met on a zigzag); the bound holds that with a margin and well below the history's size.
+  // Measured 4.0 deg RMS on a history of +-20 deg with the defaults (the smooth prior, which
+  // rounds the zigzag's corners); the bound holds that with a margin.
   EXPECT_LT(rms, 6.0);
   // With what the user knows of a zigzag: orders held between moves, the approach amidships.
   InverseOptions h = o;
@@ -148,7 +148,7 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   EXPECT_TRUE(rh.converged) << rh.termination;
   EXPECT_EQ(rh.outliers, 3);
   EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
-  EXPECT_LT(hrms, 2.2);  // measured 1.65 deg
+  EXPECT_LT(hrms, 1.0);  // the bound; measured 0.93 deg (docs/inverse.md)
   EXPECT_LT(hrms, 0.5 * rms);
   o.method = InverseOptions::Method::kQuasiSteady;
   const InverseResult q = invert_track(m, m.parameters, c.track, o);

@@ -187,7 +187,7 @@ TEST(InverseRoundTrip, HeadingFixesSharpenTheRudderOfAZigzag) {
 
 // A zigzag's rudder is held between moves, and its approach is run with the rudder amidships:
 // with the total-variation prior ("held") and that first angle given, the rudder comes back
-// within 2 deg from positions alone (6.2 deg with the defaults, which know neither), and
+// within 2 deg from positions alone (5.1 deg with the defaults, which know neither), and
 // within the 1 deg RMS with a 0.2 deg gyro (docs/inverse.md).
 TEST(InverseRoundTrip, HeldPriorAndAKnownStartRecoverAZigzag) {
   const auto& m = fx().model;
@@ -216,9 +216,9 @@ TEST(InverseRoundTrip, HeldPriorAndAKnownStartRecoverAZigzag) {
     EXPECT_EQ(r->outliers, 3);
     EXPECT_LT(r->rms_track_error_m, 1.5 * noise_m() * std::sqrt(2.0));
   }
-  EXPECT_LT(ea, 2.5);        // measured 1.95 deg
-  EXPECT_LT(ea, 0.5 * e0);   // against 4.2 deg
-  EXPECT_LT(eb, 1.0);        // the bound; measured 0.67 deg
+  EXPECT_LT(ea, 2.5);        // measured 1.97 deg
+  EXPECT_LT(ea, 0.5 * e0);   // against 5.1 deg
+  EXPECT_LT(eb, 1.0);        // the bound; measured 0.68 deg
 }
 
 // The steady-start prior (default) against none, on the smooth history: the first knots and the

@@ -1081,6 +1081,31 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     std::vector<Vec12> states(d.segments.size());
     for (std::size_t g = 0; g < d.segments.size(); ++g)
       states[g] = state_from_track(std::size_t(d.segments[g].first_fix)).head<kNs>();
+    // A given first angle is also the first knot's initial guess.
+    if (o.initial_rudder_rad) knots.angle_rad[0] = std::clamp(*o.initial_rudder_rad, -s.max_angle, s.max_angle);
+    if (o.steady_start) {
+      // Start the first state where the steady-start prior wants it: v and r that make the sway
+      // and yaw accelerations zero under the first knot's angle (Newton on the 2 x 2 block, a
+      // few steps; kept only if it converges to a modest state).
+      Rhs at(model, params, s.rps);
+      StateVector<double> x = StateVector<double>::Zero();
+      x.head<kNs>() = states[0];
+      const double delta0 = knots.angle_rad[0];
+      x(kRudder) = delta0;
+      Mat12 a;
+      Vec12 b;
+      bool ok = true;
+      for (int it = 0; it < 8 && ok; ++it) {
+        const Vec12 f = at.jacobian(x, delta0, a, b);
+        Eigen::Matrix2d j;
+        j << a(kV, kV), a(kV, kR), a(kR, kV), a(kR, kR);
+        const Eigen::Vector2d step = j.fullPivLu().solve(Eigen::Vector2d(-f(kV), -f(kR)));
+        if (!step.allFinite()) ok = false;
+        else x(kV) += step(0), x(kR) += step(1);
+      }
+      const double v0 = o.approach_speed_m_s, l0 = model.ship.particulars.length_pp_m;
+      if (ok && std::abs(x(kV)) < 0.3 * v0 && std::abs(x(kR)) < 2.0 * v0 / l0) states[0] = x.head<kNs>();
+    }
 
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
