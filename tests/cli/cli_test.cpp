@@ -442,5 +442,58 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
   EXPECT_EQ(track.size(), truth.size());
 }
 
+// The priors through the program: the 40 s 5514 track of the test above (a 10 deg step from a
+// straight approach), inverted with the held prior and the approach amidships, the weight given
+// (a noise-free track: the discrepancy principle would flatten it, see docs/inverse.md); the
+// summary says which priors ran. Then the same with the noise overstated and the weight left
+// to the search, which flattens the history away from the given first angle: a warning says
+// so and the status is not "ok". Bad values of the new options are refused, naming the option.
+TEST_F(CliTest, InvertWithTheHeldPriorAndAKnownFirstAngle) {
+  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n6,0\n10,10\n40,10\n");
+  const Result sim = dissel("simulate " + ship("5514.json") +
+                            " --speed-kn 18 --rudder-csv rudder.csv --output-interval-s 1 --out sim --json");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const Result r = dissel("invert " + ship("5514.json") +
+                          " --track sim/timeseries.csv --speed-kn 18 --noise-m 0.05 --rudder-prior held "
+                          "--initial-rudder-deg 0 --smoothing-weight 3 --out inv --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = json_of(r);
+  EXPECT_EQ(s["rudder_prior"].get<std::string>(), "held");
+  EXPECT_TRUE(s["steady_start"].get<bool>());
+  EXPECT_EQ(s["initial_rudder_deg"].get<double>(), 0.0);
+  EXPECT_TRUE(s["converged"].get<bool>()) << s["termination"];
+  const auto knots = csv_rows(read_text(dir_ / "inv" / "rudder.csv"));
+  ASSERT_EQ(knots.size(), 21u);
+  for (const auto& k : knots) {
+    const double t = k.at("time_s");
+    if (t <= 4.0) {
+      EXPECT_NEAR(k.at("rudder_deg"), 0.0, 0.5) << "at " << t << " s";  // the approach
+    }
+    if (t >= 12.0 && t <= 34.0) {
+      EXPECT_NEAR(k.at("rudder_deg"), 10.0, 0.5) << "at " << t << " s";  // the hold
+    }
+  }
+
+  const Result flat = dissel("invert " + ship("5514.json") +
+                             " --track sim/timeseries.csv --speed-kn 18 --noise-m 0.05 --rudder-prior held "
+                             "--initial-rudder-deg 0 --out flat --json");
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const Json f = json_of(flat);
+  EXPECT_NE(f["status"].get<std::string>(), "ok");
+  bool warned = false;
+  for (const auto& w : f["warnings"]) warned = warned || w.get<std::string>().find("given initial angle") != std::string::npos;
+  EXPECT_TRUE(warned) << f["warnings"].dump();
+
+  const Result bad_prior = dissel("invert " + ship("5514.json") +
+                                  " --track sim/timeseries.csv --speed-kn 18 --rudder-prior stepwise --out bad");
+  EXPECT_EQ(bad_prior.exit_code, 2);
+  EXPECT_NE(bad_prior.err.find("--rudder-prior"), std::string::npos) << bad_prior.err;
+  const Result bad_angle = dissel("invert " + ship("5514.json") +
+                                  " --track sim/timeseries.csv --speed-kn 18 --initial-rudder-deg 120 --out bad");
+  EXPECT_EQ(bad_angle.exit_code, 2);
+  EXPECT_NE(bad_angle.err.find("--initial-rudder-deg"), std::string::npos) << bad_angle.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "bad"));
+}
+
 }  // namespace
 }  // namespace dissel::test

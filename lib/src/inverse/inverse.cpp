@@ -1523,8 +1523,21 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
         break;
       }
   }
+  // A given first angle that the fit moved away from: the prior weight outweighed it (an
+  // overstated noise lets the discrepancy principle flatten the history, with the held prior
+  // down to a constant angle and a crabbing start, docs/inverse.md).
+  bool first_angle_moved = false;
+  if (o.method == InverseOptions::Method::kLeastSquares && o.initial_rudder_rad && !knots.angle_rad.empty() &&
+      std::abs(knots.angle_rad[0] - *o.initial_rudder_rad) > 3.0 * kInitialRudderSigma) {
+    first_angle_moved = true;
+    out.warnings.push_back("the fitted rudder at the first fix is " + fmt(knots.angle_rad[0] / kDeg) + " deg, " +
+                           fmt(std::abs(knots.angle_rad[0] - *o.initial_rudder_rad) / kDeg) +
+                           " deg from the given initial angle: the smoothing weight " + fmt(out.smoothing_weight) +
+                           " /rad outweighs it (is the noise overstated?); give the noise (--noise-m) or the weight "
+                           "(--smoothing-weight)");
+  }
   judge_fit(s, out);
-  if (out.status.empty()) out.status = out.well_determined ? "ok" : "poorly_determined";
+  if (out.status.empty()) out.status = out.well_determined && !first_angle_moved ? "ok" : "poorly_determined";
   return out;
 }
 
