@@ -300,6 +300,8 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   ASSERT_EQ(at(r, "/inverse").size(), 1u);
   EXPECT_TRUE(at(r, "/inverse/0/reference_rms_error_deg").is_number());
   EXPECT_TRUE(at(r, "/inverse/0/band_coverage").is_number());
+  EXPECT_EQ(at(r, "/inverse/0/rudder_prior"), "smooth");  // the default prior, said in the report
+  EXPECT_TRUE(at(r, "/inverse/0/initial_rudder_deg").is_null());
   // Calibration: fitted constant, intervals, correlation, cross-validation.
   EXPECT_EQ(at(r, "/calibration/constants/0/name"), "k_s");
   EXPECT_EQ(at(r, "/calibration/correlation").size(), 1u);
@@ -429,6 +431,13 @@ TEST_F(ReportBadInput, BadValue) {
   expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
                         R"(", "zigzag": [{"name": "z", "rudder_deg": 10, "check_deg": 10, "speed_kn": -3, "duration_s": 60}]})"),
                  {"campaign.json", "/zigzag/0/speed_kn", "positive", "-3"});
+}
+
+TEST_F(ReportBadInput, UnknownRudderPrior) {
+  expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
+                        R"(", "inverse": [{"name": "i", "speed_kn": 18, "rudder_prior": "stepwise",
+                             "synthetic": {"manoeuvre": "zigzag", "rudder_deg": 10, "check_deg": 10, "duration_s": 30}}]})"),
+                 {"campaign.json", "/inverse/0/rudder_prior", "stepwise"});
 }
 
 TEST_F(ReportBadInput, UnknownMeasuredQuantity) {

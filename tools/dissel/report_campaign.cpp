@@ -210,7 +210,7 @@ ReportCampaign load_report_campaign(const std::string& path) {
     std::set<std::string> inv_ids;
     for (const JsonValue& v : list->array("an array of inverse cases")) {
       const JsonObject o = v.object({"name", "method", "speed_kn", "speed_m_s", "track", "reference_column", "synthetic",
-                                     "noise_m", "knot_spacing_s"});
+                                     "noise_m", "knot_spacing_s", "rudder_prior", "initial_rudder_deg"});
       ReportInverse r;
       r.pointer = v.pointer();
       r.name = o["name"].non_empty_string("a name for the inverse case");
@@ -220,6 +220,9 @@ ReportCampaign load_report_campaign(const std::string& path) {
       r.speed_m_s = speed_of(o);
       if (auto x = o.optional("noise_m")) r.noise_m = x->positive("the track's position noise in m (standard deviation per axis), > 0");
       if (auto x = o.optional("knot_spacing_s")) r.knot_spacing_s = x->positive("a rudder knot spacing in s, > 0");
+      if (auto x = o.optional("rudder_prior")) r.rudder_prior = x->choice({"smooth", "held"});
+      if (auto x = o.optional("initial_rudder_deg"))
+        r.initial_rudder_deg = x->in_range(-90.0, 90.0, "the rudder angle at the first fix in deg, in (-90, 90]");
       const std::string src = o.exactly_one_of({"track", "synthetic"});
       if (src == "track") {
         r.track_file = input_file(o["track"], base, c.input_files);

@@ -59,6 +59,8 @@ struct ReportInverse {
   double fix_interval_s = 1.0, synthetic_noise_m = 0.0;
   unsigned long long seed = 1;
   std::optional<double> noise_m, knot_spacing_s;
+  std::string rudder_prior = "smooth";       // "smooth" or "held" (docs/inverse.md)
+  std::optional<double> initial_rudder_deg;  // the rudder at the first fix, when known
   std::string pointer;
 };
 

@@ -602,6 +602,8 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   io.noise_m = c.noise_m;
   if (!io.noise_m && c.synthetic && c.synthetic_noise_m > 0) io.noise_m = c.synthetic_noise_m;
   io.knot_spacing_s = c.knot_spacing_s;
+  io.rudder_prior = c.rudder_prior == "held" ? InverseOptions::RudderPrior::kHeld : InverseOptions::RudderPrior::kSmooth;
+  if (c.initial_rudder_deg) io.initial_rudder_rad = *c.initial_rudder_deg * kDeg;
   io.num_threads = 2;
   const InverseResult r = invert_track(model, model.parameters, in.track, io);
   double max_sigma = 0;
@@ -610,7 +612,8 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
             {"fixes", in.track.size()}, {"speed_m_s", c.speed_m_s}, {"status", r.status}, {"warnings", r.warnings},
             {"noise_m", finite(r.noise_m)}, {"knots", r.knot_time_s.size()}, {"knot_spacing_s", finite(r.knot_spacing_s)},
             {"rms_track_error_m", finite(r.rms_track_error_m)}, {"outliers", r.outliers},
-            {"max_rudder_sigma_deg", finite(max_sigma / kDeg)}};
+            {"max_rudder_sigma_deg", finite(max_sigma / kDeg)}, {"rudder_prior", c.rudder_prior},
+            {"initial_rudder_deg", c.initial_rudder_deg ? Json(*c.initial_rudder_deg) : Json(nullptr)}};
   Json knots = Json::array();
   InversePlotData pd;
   double sum = 0, maxe = 0;

@@ -262,8 +262,11 @@ void inverse_section(std::ostringstream& h, const Page& p) {
   if (all.empty()) h << "<p class=\"na\">The campaign names no inverse case.</p>\n";
   for (std::size_t i = 0; i < all.size(); ++i) {
     const std::string b = "/inverse/" + std::to_string(i);
-    h << "<h3>" << p.str(b + "/name") << "</h3>\n<p>Track: " << p.str(b + "/track") << ". Method " << p.str(b + "/method")
-      << ", status " << p.str(b + "/status") << ", run time " << p.num(b + "/seconds") << " s.</p>\n";
+    h << "<h3>" << p.str(b + "/name") << "</h3>\n<p>Track: " << p.str(b + "/track") << ". Method " << p.str(b + "/method");
+    if (p.has(b + "/rudder_prior")) h << ", rudder prior " << p.str(b + "/rudder_prior");
+    if (p.has(b + "/initial_rudder_deg") && !p.at(b + "/initial_rudder_deg").is_null())
+      h << ", rudder at the first fix given (" << p.num(b + "/initial_rudder_deg") << " deg)";
+    h << ", status " << p.str(b + "/status") << ", run time " << p.num(b + "/seconds") << " s.</p>\n";
     warnings(h, p, b + "/warnings");
     kv_table(h, p, b,
              {{"fixes", "fixes"}, {"speed_m_s", "approach speed (m/s)"}, {"noise_m", "position noise (m)"},
