@@ -437,7 +437,7 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
   const double rms = std::sqrt(sum / n);
   std::cout << "5514 CLI inverse: rudder RMS error " << rms << " deg over " << n << " knots, track RMS "
             << s["rms_track_error_m"].get<double>() << " m, " << s["iterations"].get<int>() << " iterations\n";
-  EXPECT_LT(rms, 1.0);  // measured 0.36 deg (docs/inverse.md), with a margin; the history steps 10 deg
+  EXPECT_LT(rms, 1.0);  // measured 0.33 deg (docs/inverse.md), with a margin; the history steps 10 deg
   const auto track = csv_rows(read_text(dir_ / "inv" / "track.csv"));
   EXPECT_EQ(track.size(), truth.size());
 }
