@@ -448,7 +448,7 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
 // summary says which priors ran. Then the same with the noise overstated and the weight left
 // to the search, which flattens the history away from the given first angle: a warning says
 // so and the status is not "ok". Bad values of the new options are refused, naming the option.
-TEST_F(CliTest, InvertWithTheHeldPriorAndAKnownFirstAngle) {
+TEST_F(CliTest, Invert5514WithTheHeldPriorAndAKnownFirstAngle) {
   write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n6,0\n10,10\n40,10\n");
   const Result sim = dissel("simulate " + ship("5514.json") +
                             " --speed-kn 18 --rudder-csv rudder.csv --output-interval-s 1 --out sim --json");
