@@ -2,12 +2,14 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "dissel/io/atomic_file.h"
 
@@ -39,6 +41,21 @@ void block(std::ostringstream& s, const std::string& name, const std::vector<std
     s << "\n";
   }
   s << "EOD\n";
+}
+
+// A track plot to scale (equal axes) unless the track is more than kMaxAspect times longer one
+// way than the other (a zigzag: 2300 m by 170 m), where equal axes would squeeze it into a
+// strip with unreadable ticks; then the axes fill the panel and the title says they are not
+// to scale. Returns the gnuplot size command and whether the axes are to scale.
+std::pair<std::string, bool> track_aspect(const std::vector<double>& x, const std::vector<double>& y) {
+  constexpr double kMaxAspect = 4.0;
+  if (x.empty() || y.empty()) return {"set size ratio -1\n", true};
+  const auto [x0, x1] = std::minmax_element(x.begin(), x.end());
+  const auto [y0, y1] = std::minmax_element(y.begin(), y.end());
+  const double dx = *x1 - *x0, dy = *y1 - *y0;
+  const double lo = std::min(dx, dy), hi = std::max(dx, dy);
+  if (hi <= kMaxAspect * lo) return {"set size ratio -1\n", true};
+  return {"set size noratio\n", false};
 }
 
 }  // namespace
@@ -140,8 +157,10 @@ void plot_manoeuvre(const std::string& title, const ManoeuvrePlotData& d, const 
   s << header(out, 1400, 1000);
   block(s, "ts", {d.time_s, d.x_m, d.y_m, d.heading_deg, d.rudder_deg, d.order_deg, d.roll_deg});
   block(s, "exe", {{d.execute_x_m}, {d.execute_y_m}});
+  const auto [size_cmd, to_scale] = track_aspect(d.x_m, d.y_m);
   s << "set multiplot layout 2,2 title '" << gp_text(title) << "'\n"
-    << "set title 'track of the centre of gravity (earth frame)'\nset size ratio -1\n"
+    << "set title 'track of the centre of gravity (earth frame" << (to_scale ? "" : ", axes not to scale") << ")'\n"
+    << size_cmd
     << "set xlabel 'x (m)'\nset ylabel 'y, to port (m)'\n"
     << "plot $ts using 2:3 with lines lw 2 lc rgb '#1f4e79' title 'track', "
     << "$exe using 1:2 with points pt 7 ps 1.5 lc rgb '#c00000' title 'execute'\n"
@@ -168,7 +187,11 @@ void plot_inverse(const std::string& title, const InversePlotData& d, const fs::
     << "plot $knots using 1:3:4 with filledcurves fc rgb '#c6dbef' title '95 % band', "
     << "$knots using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'recovered'";
   if (!d.reference_time_s.empty()) s << ", $ref using 1:2 with lines dt 2 lw 2 lc rgb '#c00000' title 'reference'";
-  s << "\nset title 'track: given fixes and re-simulated'\nset size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
+  const auto [size_cmd, to_scale] = track_aspect(d.sim_x_m.empty() ? d.track_x_m : d.sim_x_m,
+                                                 d.sim_y_m.empty() ? d.track_y_m : d.sim_y_m);
+  s << "\nset title 'track: given fixes and re-simulated" << (to_scale ? "" : " (axes not to scale)") << "'\n"
+    << size_cmd
+    << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
     << "plot $given using 1:2 with points pt 7 ps 0.4 lc rgb '#888888' title 'given fixes', "
     << "$sim using 1:2 with lines lw 2 lc rgb '#1f4e79' title 're-simulated'\n"
     << "unset multiplot\n";
