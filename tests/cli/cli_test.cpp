@@ -75,6 +75,14 @@ class CliTest : public ::testing::Test {
     }
   }
 
+  // `dissel simulate` of the 5514 at 18 kn under a 10 deg rudder step (orders 0 until 6 s, 10
+  // from 10 s), 40 s at 1 Hz into sim/: the track of the two inverse round trips below.
+  Result simulate_5514_step_track() const {
+    write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n6,0\n10,10\n40,10\n");
+    return dissel("simulate " + quoted(project_path("data/ships/5514.json")) +
+                  " --speed-kn 18 --rudder-csv rudder.csv --output-interval-s 1 --out sim --json");
+  }
+
   fs::path dir_;
 };
 
@@ -392,9 +400,7 @@ std::vector<std::map<std::string, double>> csv_rows(const std::string& text) {
 // the sanitizer stage). The smoothing weight is given (a light one, for a noise-free track),
 // so one solve runs, not the search.
 TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
-  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n6,0\n10,10\n40,10\n");
-  const Result sim = dissel("simulate " + ship("5514.json") +
-                            " --speed-kn 18 --rudder-csv rudder.csv --output-interval-s 1 --out sim --json");
+  const Result sim = simulate_5514_step_track();
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const Result r = dissel("invert " + ship("5514.json") +
                           " --track sim/timeseries.csv --speed-kn 18 --noise-m 0.05 --smoothing-weight 3 "
@@ -449,9 +455,7 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
 // to the search, which flattens the history away from the given first angle: a warning says
 // so and the status is not "ok". Bad values of the new options are refused, naming the option.
 TEST_F(CliTest, Invert5514WithTheHeldPriorAndAKnownFirstAngle) {
-  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n6,0\n10,10\n40,10\n");
-  const Result sim = dissel("simulate " + ship("5514.json") +
-                            " --speed-kn 18 --rudder-csv rudder.csv --output-interval-s 1 --out sim --json");
+  const Result sim = simulate_5514_step_track();
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const Result r = dissel("invert " + ship("5514.json") +
                           " --track sim/timeseries.csv --speed-kn 18 --noise-m 0.05 --rudder-prior held "

@@ -157,6 +157,17 @@ TEST(InverseRoundTrip, TrackTighterThanTheShipCanTurnSaturatesAndIsFlagged) {
   for (double x : r.sim_x_m) EXPECT_TRUE(std::isfinite(x));
 }
 
+// The case with gyro headings beside its positions: the run's heading at each fix plus
+// Gaussian noise of `sigma_deg` (fixed seed).
+test::RoundTripCase with_gyro(const test::RoundTripCase& plain, const ManoeuvreRun& run, double sigma_deg) {
+  test::RoundTripCase gyro = plain;
+  std::mt19937 gen(21);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < gyro.track.size(); ++i)
+    gyro.track.heading_rad.push_back(run.result.records[i].state(kYaw) + sigma_deg * kInvDeg * unit(gen));
+  return gyro;
+}
+
 // Heading fixes (a gyro compass, 0.2 deg noise) beside the positions: on the sluggish
 // KVLCC2 the rudder is then better determined (measured: zigzag 6.2 -> 2.3 deg, smooth random
 // 2.3 -> 1.1 deg; docs/inverse.md), since the heading responds to the rudder one integration
@@ -166,12 +177,8 @@ TEST(InverseRoundTrip, HeadingFixesSharpenTheRudderOfAZigzag) {
   const ManoeuvreRun run = test::zigzag_run(m, test::kKvlcc2SpeedMs, 20, 20, 200, 1.0, 10);
   ASSERT_TRUE(run.result.completed);
   const test::RoundTripCase plain = test::sample_track(run, noise_m(), 3, 20.0, 7);
-  test::RoundTripCase gyro = plain;
   constexpr double kHeadingNoiseDeg = 0.2;
-  std::mt19937 gen(21);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (std::size_t i = 0; i < gyro.track.size(); ++i)
-    gyro.track.heading_rad.push_back(run.result.records[i].state(kYaw) + kHeadingNoiseDeg * kInvDeg * unit(gen));
+  const test::RoundTripCase gyro = with_gyro(plain, run, kHeadingNoiseDeg);
   InverseOptions o = options();
   const InverseResult a = invert_track(m, m.parameters, plain.track, o);
   o.heading_noise_rad = kHeadingNoiseDeg * kInvDeg;
@@ -194,11 +201,7 @@ TEST(InverseRoundTrip, HeldPriorAndAKnownStartRecoverAZigzag) {
   const ManoeuvreRun run = test::zigzag_run(m, test::kKvlcc2SpeedMs, 20, 20, 200, 1.0, 10);
   ASSERT_TRUE(run.result.completed);
   const test::RoundTripCase plain = test::sample_track(run, noise_m(), 3, 20.0, 7);
-  test::RoundTripCase gyro = plain;
-  std::mt19937 gen(21);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (std::size_t i = 0; i < gyro.track.size(); ++i)
-    gyro.track.heading_rad.push_back(run.result.records[i].state(kYaw) + 0.2 * kInvDeg * unit(gen));
+  const test::RoundTripCase gyro = with_gyro(plain, run, 0.2);
   InverseOptions o = options();
   const InverseResult def = invert_track(m, m.parameters, plain.track, o);
   o.rudder_prior = InverseOptions::RudderPrior::kHeld;

@@ -7,7 +7,6 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <cstdlib>
 #include <atomic>
 #include <cmath>
 #include <limits>

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <functional>
-#include <optional>
 
 #include "dissel/core/error.h"
 
@@ -42,13 +41,13 @@ ManoeuvreRun run_turning(const SimulationModel& model, const ModelParameters<dou
   std::function<bool(const SimulationRecord&)> stop;
   if (setup.stop_after_heading_change_rad) {
     const double limit = *setup.stop_after_heading_change_rad, execute = setup.approach_time_s;
-    // The heading at the last record before the execute; the state's heading is continuous.
-    stop = [limit, execute, psi0 = std::optional<double>()](const SimulationRecord& r) mutable {
-      if (r.time_s <= execute + 1e-9 || !psi0) {
-        if (r.time_s <= execute + 1e-9) psi0 = r.state(kYaw);
+    // Against the heading at the last record up to the execute (the state's heading is continuous).
+    stop = [limit, execute, psi0 = setup.initial_heading_rad](const SimulationRecord& r) mutable {
+      if (r.time_s <= execute + 1e-9) {
+        psi0 = r.state(kYaw);
         return false;
       }
-      return std::abs(r.state(kYaw) - *psi0) > limit;
+      return std::abs(r.state(kYaw) - psi0) > limit;
     };
   }
   return run(model, params, setup, rudder, setup.approach_time_s, setup.approach_time_s + setup.duration_s,
