@@ -464,6 +464,10 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
     t.kind = ConstantTarget::Kind::kCrossFlow;
     return t;
   }
+  if (name == "lift_fraction") {
+    t.kind = ConstantTarget::Kind::kLiftFraction;
+    return t;
+  }
   for (const auto& [prefix, kind] : {std::pair{std::string("rudder_blocking.c"), ConstantTarget::Kind::kRudderBlocking},
                                      std::pair{std::string("hull_blocking.c"), ConstantTarget::Kind::kHullBlocking}}) {
     if (name.rfind(prefix, 0) == 0) {
@@ -487,7 +491,7 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
     return t;
   }
   throw InputError(source, location,
-                   "a constant: k_s (slipstream_factor), cross_flow_drag, rudder_blocking.c1, .c3, .c5, .c7, hull_blocking.c1, "
+                   "a constant: k_s (slipstream_factor), cross_flow_drag, lift_fraction, rudder_blocking.c1, .c3, .c5, .c7, hull_blocking.c1, "
                    ".c3, .c5, .c7, or a JSON pointer to a number in the ship file (such as /forces/rudder/mmg/f_alpha)",
                    "the unknown constant " + quoted(name));
 }
@@ -539,6 +543,11 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
     s.upper = o["upper"].number("a finite upper bound");
     if (!(s.lower < s.upper))
       throw InputError(source, o.pointer() + "/upper", "an upper bound above the lower bound " + format_number(s.lower), format_number(s.upper));
+    if (c.targets.back().kind == ConstantTarget::Kind::kLiftFraction) {
+      // A fraction of the Kutta circulation: the ship file accepts 0 to 1 only.
+      if (s.lower < 0.0) throw InputError(source, o.pointer() + "/lower", "a lift_fraction bound of at least 0", format_number(s.lower));
+      if (s.upper > 1.0) throw InputError(source, o.pointer() + "/upper", "a lift_fraction bound of at most 1", format_number(s.upper));
+    }
     if (auto v = o.optional("start")) {
       s.start = v->number("a finite start");
     } else {
@@ -549,6 +558,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       switch (t.kind) {
         case ConstantTarget::Kind::kSlipstream: s.start = m.slipstream_factor; break;
         case ConstantTarget::Kind::kCrossFlow: s.start = c.ship.forces.hull.dissel.cross_flow_drag; break;
+        case ConstantTarget::Kind::kLiftFraction: s.start = c.ship.forces.hull.dissel.lift_fraction; break;
         case ConstantTarget::Kind::kHullBlocking: s.start = term(m.hull_blocking, t.index); break;
         case ConstantTarget::Kind::kRudderBlocking: s.start = term(m.rudder_blocking, t.index); break;
         case ConstantTarget::Kind::kShipPointer: s.start = c.ship_json.at(nlohmann::json::json_pointer(t.pointer)).get<double>(); break;
@@ -653,6 +663,7 @@ Ship ship_with_constants(const Campaign& c, const std::vector<double>& theta) {
     const ConstantTarget& t = c.targets[k];
     if (t.kind == ConstantTarget::Kind::kSlipstream) s.constants.slipstream_factor = theta[k];
     if (t.kind == ConstantTarget::Kind::kCrossFlow) s.forces.hull.dissel.cross_flow_drag = theta[k];
+    if (t.kind == ConstantTarget::Kind::kLiftFraction) s.forces.hull.dissel.lift_fraction = theta[k];
     if (t.kind == ConstantTarget::Kind::kHullBlocking) set_blocking(s.constants.hull_blocking, t.index, theta[k]);
     if (t.kind == ConstantTarget::Kind::kRudderBlocking) set_blocking(s.constants.rudder_blocking, t.index, theta[k]);
   }
@@ -832,6 +843,7 @@ Problem make_problem(const Campaign& c) {
       const ConstantTarget& t = c.targets[k];
       if (t.kind == ConstantTarget::Kind::kSlipstream) params.slipstream_factor = theta[k];
       if (t.kind == ConstantTarget::Kind::kCrossFlow) params.hull_cross_flow_drag = theta[k];
+      if (t.kind == ConstantTarget::Kind::kLiftFraction) params.hull_lift_fraction = theta[k];
       if (t.kind == ConstantTarget::Kind::kHullBlocking) {
         params.hull_blocking[std::size_t(t.index)] = theta[k];
         params.hull_blocking_terms = std::max(params.hull_blocking_terms, t.index + 1);
@@ -988,6 +1000,9 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
       warnings.push_back(c.constants[k].name + ": the MMG rudder model takes its inflow from epsilon and kappa, not from k_s");
     if (none && c.targets[k].kind == ConstantTarget::Kind::kCrossFlow && c.ship.forces.hull.model != "dissel")
       warnings.push_back(c.constants[k].name + ": only the dissel hull model has a cross-flow drag term");
+    if (none && c.targets[k].kind == ConstantTarget::Kind::kLiftFraction &&
+        (c.ship.forces.hull.model != "dissel" || !c.ship.forces.hull.dissel.lift))
+      warnings.push_back(c.constants[k].name + ": only the dissel hull model with \"lift\": true has a lift fraction");
     if (none && c.targets[k].kind == ConstantTarget::Kind::kRudderBlocking && c.ship.forces.rudder.model != "blocking")
       warnings.push_back(c.constants[k].name + ": the rudder model \"" + c.ship.forces.rudder.model + "\" has no blocking term");
   }

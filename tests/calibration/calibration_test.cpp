@@ -480,6 +480,33 @@ TEST(Offsets, ConstantOffsetsInTheOutputs) {
   EXPECT_GT(r.objective_start, r.objective_start_offsets);  // before = the model without offsets
 }
 
+TEST(Constants, LiftFractionReachesThePredictionsAndTheCalibratedShip) {
+  // The named constant lift_fraction sets the DiSSEL hull's fraction of the Kutta circulation
+  // without a rebuild: a drift row's sway and yaw move with it, and the ship written with the
+  // constants carries it (the Wigley hull, small enough to build in a test).
+  const std::string csv = write_temp("wigley-drift.csv",
+                                     "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN,yaw_kNm\n"
+                                     "a,6,0,0,12,100,1000\n");
+  const std::string text = R"({"ship": ")" + test::project_path("data/ships/wigley.json") + R"(",
+    "ship_overrides": {"/forces": {"hull": {"model": "dissel", "dissel": {"cross_flow_drag": 0.3}}}},
+    "constants": [{"name": "lift_fraction", "lower": 0.5, "upper": 1}, {"name": "cross_flow_drag", "lower": 0, "upper": 1}],
+    "data": [{"type": "captive", "file": ")" + csv + R"(", "components": ["sway_kN", "yaw_kNm"], "propeller_rps": 0,
+              "relative_uncertainty": 0.05}]})";
+  const Campaign c = parse_campaign_text(text, "wigley.json", {});
+  ASSERT_EQ(c.constants[0].start, 1.0);  // the ship file's value (the default, full circulation)
+  const Problem p = make_problem(c);
+  const Prediction full = p.predict({1.0, 0.3}), part = p.predict({0.6, 0.3}), none = p.predict({0.0 + 0.5, 0.3});
+  ASSERT_TRUE(full.ok && part.ok && none.ok) << full.message << part.message << none.message;
+  EXPECT_GT(std::abs(full.values[0] - part.values[0]), 0.05 * std::abs(full.values[0])) << "sway";
+  EXPECT_NE(full.values[1], part.values[1]) << "yaw";
+  // Linear in the fraction (docs/dissel-hull.md): the three predictions lie on a line.
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR((part.values[i] - full.values[i]) / 0.4, (none.values[i] - full.values[i]) / 0.5,
+                1e-6 * std::abs(full.values[i]));
+  EXPECT_EQ(ship_with_constants(c, {0.6, 0.3}).forces.hull.dissel.lift_fraction, 0.6);
+  EXPECT_EQ(ship_with_constants(c, {0.6, 0.3}).forces.hull.dissel.cross_flow_drag, 0.3);
+}
+
 // ---- Bad input ------------------------------------------------------------------------
 
 std::string minimal_campaign(const std::string& constants, const std::string& data) {
@@ -505,6 +532,11 @@ TEST(BadInput, CampaignFaultsAreClearErrors) {
                      "which the ship file does not have");
   expect_input_error(minimal_campaign(R"([{"name": "k_s", "lower": 2, "upper": 1}])", kTurn), "an upper bound above the lower bound");
   expect_input_error(minimal_campaign(R"([])", kTurn), "at least one constant");
+  // A fraction of the Kutta circulation has the ship file's range, 0 to 1.
+  expect_input_error(minimal_campaign(R"([{"name": "lift_fraction", "lower": 0.5, "upper": 1.2, "start": 0.9}])", kTurn),
+                     "a lift_fraction bound of at most 1");
+  expect_input_error(minimal_campaign(R"([{"name": "lift_fraction", "lower": -0.5, "upper": 1, "start": 0.9}])", kTurn),
+                     "a lift_fraction bound of at least 0");
   const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
   expect_input_error(minimal_campaign(ks, "[]"), "at least one data set");
   expect_input_error(minimal_campaign(ks, R"([{"type": "turning", "speed_m_s": 1, "runs": []}])"), "at least one run");

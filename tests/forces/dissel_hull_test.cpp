@@ -181,19 +181,31 @@ TEST_F(SpheroidHull, JetDerivativesMatchFiniteDifferences) {
   }
 }
 
+// The half-immersed 6:1 spheroid of semi-axes 6 m and 1 m, with and without the lifting surface.
+std::pair<DisselHullModel, DisselHullModel> spheroid_with_and_without_lift() {
+  Ship ship = spheroid_ship(6.0, 1.0, 32, 20);
+  ship.forces.hull.dissel.lift = true;
+  DisselHullModel lifting{build_dissel_hull(ship, Eigen::Vector3d::Zero(), Placement<double>{})};
+  ship.forces.hull.dissel.lift = false;
+  DisselHullModel plain{build_dissel_hull(ship, Eigen::Vector3d::Zero(), Placement<double>{})};
+  return {lifting, plain};
+}
+
+// Slender-wing lift (R. T. Jones 1946) on that spheroid's wetted half at speed u and sway v:
+// the double-body planform is the ellipse of semi-axes 6 m and 1 m, A = 4b / (pi a).
+double jones_spheroid_lift(double u, double v) {
+  const double planform = std::numbers::pi * 6.0 * 1.0, aspect = 4.0 / planform;
+  return -0.5 * (std::numbers::pi * aspect / 2.0) * 0.5 * kRho * u * u * planform * (v / u);
+}
+
 TEST(DisselHull, CentreplaneLiftInDriftIsJonesSlenderWingLift) {
   // With the lifting surface, a half-immersed spheroid in drift gets a side force against its
   // sway velocity. Its double-body planform is the ellipse of semi-axes a and b (span 2b),
   // of aspect ratio A = 4b / (pi a), small, so slender-wing theory (R. T. Jones 1946) gives
   // C_L = (pi A / 2) beta on the planform area; the wetted half carries half of it.
-  Ship ship = spheroid_ship(6.0, 1.0, 32, 20);
-  ship.forces.hull.dissel.lift = true;
-  const DisselHullModel lifting{build_dissel_hull(ship, Eigen::Vector3d::Zero(), Placement<double>{})};
-  ship.forces.hull.dissel.lift = false;
-  const DisselHullModel plain{build_dissel_hull(ship, Eigen::Vector3d::Zero(), Placement<double>{})};
+  const auto [lifting, plain] = spheroid_with_and_without_lift();
   const ModelParameters<double> params;
-  const double u = 4.0, v = 0.2, planform = std::numbers::pi * 6.0 * 1.0, aspect = 4.0 / planform;
-  const double jones = -0.5 * (std::numbers::pi * aspect / 2.0) * 0.5 * kRho * u * u * planform * (v / u);
+  const double u = 4.0, v = 0.2, jones = jones_spheroid_lift(u, v);
   const double lift = lifting.evaluate_detailed(moving(u, v, 0.0), params).force.y() -
                       plain.evaluate_detailed(moving(u, v, 0.0), params).force.y();
   std::printf("spheroid drift lift %.1f N, slender-wing theory %.1f N\n", lift, jones);
@@ -261,6 +273,40 @@ Barge make_barge(double length, double beam, double draught, double cog_above_wa
   build_pressure_tables(*copy, b.rest);
   b.no_lift = copy;
   return b;
+}
+
+TEST(DisselHull, LiftFractionBlendsTheLiftingFlowWithTheCirculationFree) {
+  // A partial Kutta condition (forces.hull.dissel.lift_fraction = kappa): the flow is kappa of
+  // the lifting one and 1 - kappa of the one without circulation. At kappa = 0 the lifting
+  // hull is the plain double body (no lift, the Munk yaw moment), on both pressure paths;
+  // between, every component is the linear blend; and the side force of drift is kappa times
+  // the slender-wing lift.
+  const auto [lifting, plain] = spheroid_with_and_without_lift();
+  auto with = [](double kappa) {
+    ModelParameters<double> p;
+    p.hull_lift_fraction = kappa;
+    return p;
+  };
+  KinematicState<double> k = moving(4.0, 0.3, 0.05);
+  k.roll = 0.1;
+  k.rotation = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (const auto path : {DisselHullModel::PressurePath::kFast, DisselHullModel::PressurePath::kReference}) {
+    auto eval = [&](const DisselHullModel& m, double kappa) {
+      return m.evaluate_detailed<double>(k, with(kappa), nullptr, nullptr, path).stacked();
+    };
+    const Vector6<double> w0 = eval(lifting, 0.0), w1 = eval(lifting, 1.0), w04 = eval(lifting, 0.4);
+    const Vector6<double> none = eval(plain, 1.0);
+    const double scale = w1.cwiseAbs().maxCoeff();
+    EXPECT_LT((w0 - none).cwiseAbs().maxCoeff(), 1e-9 * scale) << "kappa 0: " << w0.transpose() << " / " << none.transpose();
+    EXPECT_LT((w04 - (0.4 * w1 + 0.6 * w0)).cwiseAbs().maxCoeff(), 1e-9 * scale) << w04.transpose();
+    EXPECT_GT(std::abs(w1[1] - w0[1]), 0.1 * std::abs(w1[1])) << "the lift must matter in this case";
+    EXPECT_GT(std::abs(w1[5] - w0[5]), 0.1 * std::abs(w1[5])) << "the Munk moment must matter in this case";
+  }
+  // Drift only: kappa times the slender-wing lift (CentreplaneLiftInDriftIsJonesSlenderWingLift).
+  const double u = 4.0, v = 0.2, jones = jones_spheroid_lift(u, v);
+  const double lift = lifting.evaluate_detailed(moving(u, v, 0.0), with(0.7)).force.y() -
+                      plain.evaluate_detailed(moving(u, v, 0.0), with(0.7)).force.y();
+  EXPECT_NEAR(lift / (0.7 * jones), 1.0, 0.05);
 }
 
 // The lift's share of the pressure wrench at (u, v, r), about G (fast or reference path).
@@ -400,15 +446,21 @@ class FastPressure5514 : public ::testing::Test {
     for (int i = 0; i < kStateSize; ++i) xt(i) = T(x(i));
     return xt;
   }
+  // Variants: 0 no blocking; 1 blocking; 2 blocking and 0.6 of the Kutta circulation; 3 blocking
+  // and the full circulation (with Jets, d/d kappa at kappa = 1, where a fit starts).
   template <typename T>
-  static ModelParameters<T> blocking_params(bool on) {
+  static ModelParameters<T> blocking_params(int variant) {
     ModelParameters<T> params;
-    if (on) {
+    if (variant > 0) {
       params.hull_blocking_terms = 2;
       params.hull_blocking[0] = T(25.0);
       params.hull_blocking[1] = T(3000.0);
     }
+    if (variant == 2) params.hull_lift_fraction = T(0.6);
     return params;
+  }
+  static std::string variant_name(int variant) {
+    return variant == 0 ? "" : variant == 1 ? ", blocking" : variant == 2 ? ", blocking, lift fraction 0.6" : ", blocking, d/d lift fraction at 1";
   }
   // |a - b| <= tol |b| for the force and the moment separately, with a floor.
   static void expect_close(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double floor, const std::string& what) {
@@ -424,13 +476,14 @@ TEST_F(FastPressure5514, DoubleMatchesTheReferenceLoop) {
   ASSERT_TRUE(model.data->fast.ready);
   int broken_deep = 0;
   for (const Case& c : cases()) {
-    for (bool blocking : {false, true}) {
+    for (int variant : {0, 1, 2}) {
+      const bool blocking = variant > 0;
       const KinematicState<double> k = kinematic_state(state<double>(c));
-      const ModelParameters<double> params = blocking_params<double>(blocking);
+      const ModelParameters<double> params = blocking_params<double>(variant);
       DisselHullBreakdown<double> fast, ref;
       const Wrench<double> wf = model.evaluate_detailed(k, params, &fast);
       const Wrench<double> wr = model.evaluate_reference(k, params, &ref);
-      const std::string what = std::string(c.name) + (blocking ? ", blocking" : "");
+      const std::string what = std::string(c.name) + variant_name(variant);
       expect_close(wf.force, wr.force, 1e3, what + " force");
       expect_close(wf.moment, wr.moment, 1e4, what + " moment");
       expect_close(fast.blocked.force, ref.blocked.force, 1e3, what + " blocked force");
@@ -460,16 +513,18 @@ TEST_F(FastPressure5514, JetDerivativesMatchTheReferenceLoop) {
   using J = ceres::Jet<double, 13>;
   const DisselHullModel& model = hull();
   for (const Case& c : cases()) {
-    for (bool blocking : {false, true}) {
+    for (int variant : {0, 1, 2, 3}) {
       StateVector<J> x = state<J>(c);
       for (int i = 0; i < kRudder; ++i) x(i).v[i] = 1.0;
-      ModelParameters<J> params = blocking_params<J>(blocking);
-      if (blocking) params.hull_blocking[0].v[12] = 1.0;  // d/d c1 in the rudder's slot
+      ModelParameters<J> params = blocking_params<J>(variant);
+      // In the rudder's slot: d/d c1 with blocking, d/d lift fraction with it too.
+      if (variant == 1) params.hull_blocking[0].v[12] = 1.0;
+      if (variant >= 2) params.hull_lift_fraction.v[12] = 1.0;
       const KinematicState<J> k = kinematic_state(x);
       DisselHullBreakdown<J> fast, ref;
       const Vector6<J> wf = model.evaluate_detailed(k, params, &fast).stacked();
       const Vector6<J> wr = model.evaluate_reference(k, params, &ref).stacked();
-      const std::string what = std::string(c.name) + (blocking ? ", blocking" : "");
+      const std::string what = std::string(c.name) + variant_name(variant);
       for (int part = 0; part < 2; ++part) {
         Eigen::Vector3d vf, vr;
         Eigen::Matrix<double, 3, 13> df, dr;
@@ -478,6 +533,12 @@ TEST_F(FastPressure5514, JetDerivativesMatchTheReferenceLoop) {
           df.row(i) = wf[3 * part + i].v.transpose(), dr.row(i) = wr[3 * part + i].v.transpose();
         }
         expect_close(vf, vr, 1e3, what + (part ? " moment" : " force"));
+        Eigen::Vector3d bf, br;  // the blocking strip's part alone
+        for (int i = 0; i < 3; ++i) {
+          bf[i] = (part ? fast.blocked.moment[i] : fast.blocked.force[i]).a;
+          br[i] = (part ? ref.blocked.moment[i] : ref.blocked.force[i]).a;
+        }
+        expect_close(bf, br, 1e3, what + (part ? " blocked moment" : " blocked force"));
         const double largest = dr.colwise().norm().maxCoeff();
         for (int j = 0; j < 13; ++j)
           EXPECT_LE((df.col(j) - dr.col(j)).norm(), 1e-9 * std::max(dr.col(j).norm(), 1e-6 * largest))
@@ -504,12 +565,15 @@ TEST_F(FastPressure5514, TheTreeShapeChangesTheSpeedOnly) {
     build_pressure_tables(*copy, rest, margin, leaf);
     const DisselHullModel other{copy};
     for (const Case& c : cases()) {
-      const KinematicState<double> k = kinematic_state(state<double>(c));
-      const ModelParameters<double> params = blocking_params<double>(true);
-      const Wrench<double> wf = other.evaluate_detailed(k, params);
-      const Wrench<double> wr = model.evaluate_reference(k, params);
-      expect_close(wf.force, wr.force, 1e3, std::string(c.name) + " force, margin " + std::to_string(margin));
-      expect_close(wf.moment, wr.moment, 1e4, std::string(c.name) + " moment, margin " + std::to_string(margin));
+      for (int variant : {1, 2}) {  // the lift-only node forms too, with a fraction other than 1
+        const KinematicState<double> k = kinematic_state(state<double>(c));
+        const ModelParameters<double> params = blocking_params<double>(variant);
+        const Wrench<double> wf = other.evaluate_detailed(k, params);
+        const Wrench<double> wr = model.evaluate_reference(k, params);
+        const std::string what = std::string(c.name) + variant_name(variant) + ", margin " + std::to_string(margin);
+        expect_close(wf.force, wr.force, 1e3, what + " force");
+        expect_close(wf.moment, wr.moment, 1e4, what + " moment");
+      }
     }
   }
 }

@@ -339,19 +339,38 @@ TEST(ShipFile, LoadsThe5514ShipFileWithDefaultForces) {
 TEST(ShipFile, The5514CalibratedShipDiffersOnlyInTheFittedConstants) {
   // data/ships/5514-calibrated.json is dissel calibrate calibration/5514.json's ship: the
   // same ship as 5514.json (mass, hull, rudders, propellers, damping) with the fitted
-  // slipstream factor, cross-flow drag and hull blocking constant.
+  // slipstream factor, cross-flow drag, lift fraction and hull blocking constant.
   const Ship a = load_ship((kShips / "5514.json").string());
   const Ship b = load_ship((kShips / "5514-calibrated.json").string());
   EXPECT_NE(a.constants.slipstream_factor, b.constants.slipstream_factor);
   EXPECT_NE(a.forces.hull.dissel.cross_flow_drag, b.forces.hull.dissel.cross_flow_drag);
+  EXPECT_NE(a.forces.hull.dissel.lift_fraction, b.forces.hull.dissel.lift_fraction);
   nlohmann::ordered_json ja = nlohmann::ordered_json::parse(ship_to_json(a, kShips));
   nlohmann::ordered_json jb = nlohmann::ordered_json::parse(ship_to_json(b, kShips));
   for (auto* j : {&ja, &jb}) {
     j->erase("notes");
     j->erase("model_constants");
     (*j)["forces"]["hull"]["dissel"].erase("cross_flow_drag");
+    (*j)["forces"]["hull"]["dissel"].erase("lift_fraction");
   }
   EXPECT_EQ(ja.dump(), jb.dump());
+}
+
+TEST(ShipFile, TheDisselHullsLiftFractionIsReadAndWritten) {
+  // Default 1 (the full Kutta condition); written with the lift, left out without it (a ship
+  // without lift has no fraction to read back).
+  Json j = full_ship();
+  j["forces"] = {{"hull", {{"model", "dissel"}, {"dissel", {{"lift_fraction", 0.85}}}}}};
+  const Ship s = parse(j);
+  EXPECT_EQ(s.forces.hull.dissel.lift_fraction, 0.85);
+  const Json out = Json::parse(ship_to_json(s));
+  EXPECT_EQ(out["forces"]["hull"]["dissel"]["lift_fraction"], 0.85);
+  expect_same_ship(s, parse_ship_text(ship_to_json(s), "again.json", "/", {false}));
+  j["forces"]["hull"]["dissel"] = {{"lift", false}};
+  const Ship plain = parse(j);
+  EXPECT_EQ(plain.forces.hull.dissel.lift_fraction, 1.0);
+  EXPECT_FALSE(Json::parse(ship_to_json(plain))["forces"]["hull"]["dissel"].contains("lift_fraction"));
+  expect_same_ship(plain, parse_ship_text(ship_to_json(plain), "again.json", "/", {false}));
 }
 
 TEST(ShipFile, BuildsTheOffsetsHull) {
@@ -584,6 +603,17 @@ INSTANTIATE_TEST_SUITE_P(
         Fault{"ForcesNotAnObject", [](Json& j) { j["forces"] = 1; }, "/forces", "1"},
         Fault{"UnknownForcesKey", [](Json& j) { at(j, "/forces/wind") = 0; }, "/forces/wind",
               "the unknown key \"wind\""},
+        Fault{"LiftFractionAboveOne",
+              [](Json& j) { at(j, "/forces/hull") = {{"model", "dissel"}, {"dissel", {{"lift_fraction", 1.2}}}}; },
+              "/forces/hull/dissel/lift_fraction", "1.2"},
+        Fault{"LiftFractionNegative",
+              [](Json& j) { at(j, "/forces/hull") = {{"model", "dissel"}, {"dissel", {{"lift_fraction", -0.1}}}}; },
+              "/forces/hull/dissel/lift_fraction", "-0.1"},
+        Fault{"LiftFractionWithoutLift",
+              [](Json& j) {
+                at(j, "/forces/hull") = {{"model", "dissel"}, {"dissel", {{"lift", false}, {"lift_fraction", 0.8}}}};
+              },
+              "/forces/hull/dissel/lift_fraction", "0.8"},
         Fault{"UnknownHullModel", [](Json& j) { at(j, "/forces/hull/model") = "abkowitz"; },
               "/forces/hull/model", "\"abkowitz\""},
         Fault{"HullModelNotAString", [](Json& j) { at(j, "/forces/hull/model") = true; },
@@ -850,6 +880,15 @@ void expect_same_ship(const Ship& a, const Ship& b) {
                        &H::draft_m, &H::side_force_height_m}) {
     EXPECT_EQ(f.hull.mmg.*c, g.hull.mmg.*c);
   }
+  const DisselHullOptions &d = f.hull.dissel, &e = g.hull.dissel;
+  EXPECT_EQ(d.lift, e.lift);
+  EXPECT_EQ(d.friction, e.friction);
+  EXPECT_EQ(d.form_factor, e.form_factor);
+  EXPECT_EQ(d.wave_resistance, e.wave_resistance);
+  EXPECT_EQ(d.curvature_correction, e.curvature_correction);
+  EXPECT_EQ(d.kirchhoff_anchor, e.kirchhoff_anchor);
+  EXPECT_EQ(d.cross_flow_drag, e.cross_flow_drag);
+  EXPECT_EQ(d.lift_fraction, e.lift_fraction);
   EXPECT_EQ(f.rudder.model, g.rudder.model);
   EXPECT_EQ(f.rudder.inflow, g.rudder.inflow);
   EXPECT_EQ(f.rudder.actuator_disk_kappa, g.rudder.actuator_disk_kappa);

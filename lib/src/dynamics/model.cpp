@@ -32,7 +32,10 @@ SimulationModel build_simulation_model(const Ship& ship) {
   copy(c.rudder_blocking, m.parameters.rudder_blocking, m.parameters.rudder_blocking_terms,
        "/model_constants/rudder_blocking/c");
   m.parameters.slipstream_factor = c.slipstream_factor;
-  if (ship.forces.hull.model == "dissel") m.parameters.hull_cross_flow_drag = ship.forces.hull.dissel.cross_flow_drag;
+  if (ship.forces.hull.model == "dissel") {
+    m.parameters.hull_cross_flow_drag = ship.forces.hull.dissel.cross_flow_drag;
+    m.parameters.hull_lift_fraction = ship.forces.hull.dissel.lift_fraction;
+  }
 
   const double x_ref = 0.5 * ship.particulars.length_pp_m;
   Placement<double> rest = placement_at_draft<double>(ship.particulars.draft_m, 0.0, 0.0, x_ref);

@@ -393,10 +393,13 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
   for (int t = 0; t < n_tri; ++t) f.order[t] = t;
   f.nodes.reserve(4 * n_tri / f.leaf_facets + 4);
   f.node_form.reserve(f.nodes.capacity());
+  f.node_form_lift.reserve(f.nodes.capacity());
+  using LiftForm = Eigen::Matrix<double, 3, DisselPressureTables::kLiftPairCount>;
   auto build = [&](auto&& self, int begin, int end) -> int {
     const int index = int(f.nodes.size());
     f.nodes.emplace_back();
     f.node_form.emplace_back(Eigen::Matrix<double, 6, 21>::Zero());
+    f.node_form_lift.emplace_back(LiftForm::Zero());
     DisselPressureTables::Node node;
     node.begin = begin, node.end = end;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, clo = lo, chi = hi;
@@ -414,11 +417,13 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
     // computes its height.
     node.half = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(1e-9 * (1.0 + node.centre.cwiseAbs().maxCoeff()));
     Eigen::Matrix<double, 6, 21> form = Eigen::Matrix<double, 6, 21>::Zero();
+    LiftForm form_lift = LiftForm::Zero();
     if (end - begin <= f.leaf_facets) {
       bool all_deep = true;
       for (int j = begin; j < end; ++j) {
         const int t = f.order[j];
         form.noalias() += f.facet_form(t);
+        form_lift.noalias() += f.facet_form_lift(t);
         node.area_m2 += f.facet_area_m2[t];
         all_deep = all_deep && deep[t];
       }
@@ -446,11 +451,13 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
       const auto& l = f.nodes[node.left];
       const auto& r = f.nodes[node.right];
       form = f.node_form[node.left] + f.node_form[node.right];
+      form_lift = f.node_form_lift[node.left] + f.node_form_lift[node.right];
       node.area_m2 = l.area_m2 + r.area_m2;
       node.kind = l.kind == r.kind && l.kind != DisselPressureTables::kMixed ? l.kind : DisselPressureTables::kMixed;
     }
     f.nodes[index] = node;
     f.node_form[index] = form;
+    f.node_form_lift[index] = form_lift;
     return index;
   };
   f.facet_local.resize(n_tri);
@@ -462,6 +469,7 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
     if (n.kind != DisselPressureTables::kMixed) f.frontier.push_back(i);
     if (n.kind == DisselPressureTables::kDeep) {
       f.deep_form += f.node_form[i];
+      f.deep_form_lift += f.node_form_lift[i];
       f.deep_area_m2 += n.area_m2;
     } else if (n.kind == DisselPressureTables::kMixed) {
       self(self, n.left);

@@ -382,6 +382,12 @@ DisselHullOptions read_dissel_hull(const Object& o) {
   if (auto v = o.optional("kirchhoff_anchor")) d.kirchhoff_anchor = v->boolean("true or false");
   if (auto v = o.optional("cross_flow_drag"))
     d.cross_flow_drag = v->non_negative("a cross-flow drag coefficient C_D >= 0 (0: no cross-flow drag)");
+  if (auto v = o.optional("lift_fraction")) {
+    d.lift_fraction = v->number("the fraction of the Kutta circulation, 0 to 1 (1: the full lift)");
+    if (!(d.lift_fraction >= 0.0 && d.lift_fraction <= 1.0))
+      v->fail("the fraction of the Kutta circulation, 0 to 1 (1: the full lift)");
+    if (!d.lift) v->fail("no lift_fraction with \"lift\": false (there is no lift to take a fraction of)");
+  }
   return d;
 }
 
@@ -394,7 +400,7 @@ HullForceSpec read_hull_forces(const Object& o) {
   if (h.model == "dissel" && o.has("dissel"))
     h.dissel = read_dissel_hull(
         o["dissel"].object({"lift", "friction", "form_factor", "wave_resistance", "curvature_correction",
-                            "kirchhoff_anchor", "cross_flow_drag"}));
+                            "kirchhoff_anchor", "cross_flow_drag", "lift_fraction"}));
   return h;
 }
 
@@ -551,6 +557,7 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
                            {"curvature_correction", d.curvature_correction},
                            {"kirchhoff_anchor", d.kirchhoff_anchor},
                            {"cross_flow_drag", d.cross_flow_drag}};
+    if (d.lift) j["hull"]["dissel"]["lift_fraction"] = d.lift_fraction;
   }
   Out& rudder = j["rudder"] = {{"model", f.rudder.model}};
   if (f.rudder.model == "mmg") {

@@ -6,6 +6,8 @@
 //
 // Constants are named
 //   k_s (or slipstream_factor)                 ModelParameters::slipstream_factor
+//   cross_flow_drag                            ModelParameters::hull_cross_flow_drag (DiSSEL hull)
+//   lift_fraction (bounds within 0 to 1)       ModelParameters::hull_lift_fraction (DiSSEL hull)
 //   rudder_blocking.c1, .c3, .c5, .c7          ModelParameters::rudder_blocking [BK4]
 //   hull_blocking.c1, .c3, .c5, .c7            ModelParameters::hull_blocking [BK4]
 //   a JSON pointer into the ship file          any other number the ship file declares,
@@ -28,7 +30,7 @@ namespace dissel::calibration {
 
 // Where a constant lives.
 struct ConstantTarget {
-  enum class Kind { kSlipstream, kHullBlocking, kRudderBlocking, kCrossFlow, kShipPointer } kind = Kind::kSlipstream;
+  enum class Kind { kSlipstream, kHullBlocking, kRudderBlocking, kCrossFlow, kLiftFraction, kShipPointer } kind = Kind::kSlipstream;
   int index = 0;        // blocking term: c1 -> 0, c3 -> 1, ...
   std::string pointer;  // kShipPointer: the JSON pointer into the ship file
 };

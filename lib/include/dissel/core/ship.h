@@ -111,6 +111,12 @@ struct DisselHullOptions {
   // C_D of the cross-flow drag strips (forces/cross_flow.h); 0 switches them off. Carried into
   // ModelParameters::hull_cross_flow_drag, so that calibration can fit it.
   double cross_flow_drag = 0.0;
+  // The fraction of the Kutta circulation the hull carries (a partial Kutta condition at the
+  // stern, where the boundary layer is thick): the lift's share of the pressure times it, and
+  // the Munk yaw moment of the flow without circulation times 1 - it. 1 is the full Kutta
+  // condition, the lattice's lift. Carried into ModelParameters::hull_lift_fraction, so that
+  // calibration can fit it. Needs `lift`.
+  double lift_fraction = 1.0;
 };
 
 struct HullForceSpec {

@@ -56,6 +56,9 @@ struct ModelParameters {
   int rudder_blocking_terms = 0;
   T slipstream_factor = T(1.6);
   T hull_cross_flow_drag = T(0.0);  // C_D of the DiSSEL hull's cross-flow drag (0: none)
+  // The DiSSEL hull's fraction of the Kutta circulation (partial Kutta condition): 1 the
+  // lattice's full lift, 0 none (the double body's Munk moment instead); docs/dissel-hull.md.
+  T hull_lift_fraction = T(1.0);
 };
 
 // What the ship is told to do at an instant.

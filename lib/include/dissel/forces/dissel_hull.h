@@ -72,7 +72,10 @@ struct DisselPressureTables {
   std::vector<double> facet_area_m2;
   std::vector<Eigen::Matrix<double, 3, 6>> facet_mode_t;  // P_t (mode_velocity + lift along x)
   std::vector<Eigen::Vector3d> facet_tangent_x;           // P_t e_x: the lift's direction on the triangle
-  // A wholly wet triangle's 6 x 21 form: the wrench is facet_form(t) m(nu).
+  // A wholly wet triangle's forms. With the lift at the full Kutta circulation: the wrench is
+  // facet_form(t) m(nu). The lift's part alone, (Y, K, N) = facet_form_lift(t) m_lift(nu), m_lift
+  // the products of kLiftPairs: with a lift fraction kappa other than 1 (ModelParameters::
+  // hull_lift_fraction) the sums add (kappa - 1) times its sum.
   Eigen::Matrix<double, 6, 21> facet_form(int t) const {
     Eigen::Matrix<double, 6, 21> form = facet_h[t] * facet_k[t].transpose();
     add_lateral(t, form);
@@ -87,13 +90,19 @@ struct DisselPressureTables {
       form(5, kLiftPairs[i]) += hl[2] * k;
     }
   }
-  Vector6<double> facet_wrench(int t, const Eigen::Matrix<double, 21, 1>& m) const {
+  Eigen::Matrix<double, 3, kLiftPairCount> facet_form_lift(int t) const {
+    return facet_h_lateral[t] * facet_k_lift[t].transpose();
+  }
+  // The wrench of facet_form(t); `lift_pressure` receives the lift's pressure p - p0, whose
+  // (Y, K, N) is facet_h_lateral(t) times it.
+  Vector6<double> facet_wrench(int t, const Eigen::Matrix<double, 21, 1>& m, double& lift_pressure) const {
     Vector6<double> w = facet_h[t] * facet_k[t].dot(m);
     double pl = 0.0;
     for (int i = 0; i < kLiftPairCount; ++i) pl += facet_k_lift[t][i] * m[kLiftPairs[i]];
     w[1] += facet_h_lateral[t][0] * pl;
     w[3] += facet_h_lateral[t][1] * pl;
     w[5] += facet_h_lateral[t][2] * pl;
+    lift_pressure = pl;
     return w;
   }
   std::vector<Eigen::Vector3d> vertex_rel;                // hull vertex less G
@@ -103,8 +112,10 @@ struct DisselPressureTables {
   std::vector<Eigen::Vector3d> leaf_vertex_rel;         // each leaf's vertices less G
   std::vector<int> frontier;                            // the largest nodes that are not kMixed
   std::vector<Node> nodes;                              // nodes[0]: the root
-  std::vector<Eigen::Matrix<double, 6, 21>> node_form;  // sum of h k^T over the node
+  std::vector<Eigen::Matrix<double, 6, 21>> node_form;  // sum of facet_form over the node
+  std::vector<Eigen::Matrix<double, 3, kLiftPairCount>> node_form_lift;  // sum of h_lateral k_lift^T
   Eigen::Matrix<double, 6, 21> deep_form = Eigen::Matrix<double, 6, 21>::Zero();
+  Eigen::Matrix<double, 3, kLiftPairCount> deep_form_lift = Eigen::Matrix<double, 3, kLiftPairCount>::Zero();
   double deep_area_m2 = 0, margin_m = 0;
   int leaf_facets = 0;
   // Candidates of the blocking strip per side (0 starboard, 1 port), by the lower end of
@@ -247,6 +258,8 @@ T strip_weight(const T& width, double distance, double size) {
 
 
 // The pressure integral of one evaluation, and what it needs of the blocking strip.
+// The lift's part of the pressure (p - p0 along the lateral normal) enters at the fraction
+// StripSetup::lift_fraction of the Kutta circulation.
 template <typename T>
 struct PressureSums {
   Wrench<T> pressure, blocked;
@@ -257,6 +270,7 @@ struct StripSetup {
   T width_drift, width_roll;
   double leeward, heeled_down;  // the side (+1 port, -1 starboard) of each strip
   bool blocking;
+  T lift_fraction;               // kappa: the lift's part of the pressure times it
 };
 
 // The reference: every triangle of the mesh clipped at the instantaneous waterline, and
@@ -283,6 +297,7 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
 
   Wrench<T>& pressure = out.pressure;
   Wrench<T>& blocked = out.blocked;
+  const T& kappa = s.lift_fraction;
   T& wetted_area = out.wetted_area;
   T& effect_area = out.effect_area;
   const T v_sway = k.velocity.y(), yaw_rate = k.angular_velocity.z();
@@ -321,7 +336,8 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
       q -= nt * nt.dot(q);
       const T p0 = T(0.5 * rho) * (vb.squaredNorm() - q0.squaredNorm());
       const T p = T(0.5 * rho) * (vb.squaredNorm() - q.squaredNorm());
-      const Vector3<T> f = -area * (p0 * nt + (p - p0) * nl);
+      const T pl = kappa * (p - p0);
+      const Vector3<T> f = -area * (p0 * nt + pl * nl);
       pressure.force += f;
       pressure.moment += r.cross(f);
       wetted_area += area;
@@ -330,7 +346,7 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
         blocked.moment += weight * r.cross(f);
         effect_area += weight * area;
       }
-      if (pressure_pa) (*pressure_pa)[t] = value_of(p);
+      if (pressure_pa) (*pressure_pa)[t] = value_of(p0 + pl);
     };
     const Vector3<T> p0 = mesh.vertices[tri[0]].cast<T>(), p1 = mesh.vertices[tri[1]].cast<T>(),
                      p2 = mesh.vertices[tri[2]].cast<T>();
@@ -421,6 +437,11 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
   using G = typename FastScalar<T>::geometry;
   constexpr bool kJet = !std::is_same_v<T, double>;
   const DisselPressureTables& f = d.fast;
+  const double kv = value_of(s.lift_fraction);  // the lift fraction's value
+  // The lift's part is summed apart only when kappa is not 1 or carries derivatives (the tables
+  // hold the forms at kappa = 1, so the default costs nothing).
+  bool track_lift = kv != 1.0;
+  if constexpr (!std::is_same_v<T, double>) track_lift = track_lift || !s.lift_fraction.v.isZero();
   const TriangleMesh& mesh = d.hull;
   const double rho = d.density_kg_m3;
 
@@ -460,8 +481,9 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
   auto height_v = [&](int i) { return up_v.dot(f.vertex_rel[i]) + z_v; };
 
   // Bernoulli on the wetted pieces of triangle t (w: which vertices are wet, at least one),
-  // each handed to sink(wrench, area) in S. With the tangential onset m_t = P_t (sum_j nu_j
-  // grad phi_j + lift) = facet_mode_t nu, constant over the triangle, the reference's
+  // each handed to sink(wrench, lift, area): the wrench in S with the lift's part at the value
+  // kv of the lift fraction, and the lift's (Y, K, N) at full circulation, a value (for
+  // d/d kappa). With the tangential onset m_t = P_t (sum_j nu_j grad phi_j + lift) = facet_mode_t nu, constant over the triangle, the reference's
   // p = rho/2 (|V_b|^2 - |P_t (m - V_b)|^2) is p = rho/2 (V_bn^2 + 2 m_t . V_b - |m_t|^2).
   // With Jets, dp/dnu = rho ([x; r x x] + facet_mode_t^T (V_b - m_t)) and
   // dp/dr = rho x cross Omega, x = V_bn n + m_t; the piece's area and centroid carry their
@@ -489,13 +511,14 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       const double pl = rho * lt.dot(vb - mt0) - 0.5 * rho * lt.squaredNorm();
       Vector6<double> h;
       h << n, r_v.cross(n);
-      Vector6<double> w = (-area_v * p0) * h;
       const double yl = -area_v * pl * nl.y();
-      w[1] += yl;
-      w[3] -= r_v.z() * yl;
-      w[5] += r_v.x() * yl;
+      const Eigen::Vector3d wl(yl, -r_v.z() * yl, r_v.x() * yl);
+      Vector6<double> w = (-area_v * p0) * h;
+      w[1] += kv * wl[0];
+      w[3] += kv * wl[1];
+      w[5] += kv * wl[2];
       if constexpr (!kJet) {
-        sink(w, area_v);
+        sink(w, wl, area_v);
       } else {
         Eigen::Matrix<double, 3, 6> tangential0 = tangential;
         tangential0.col(1) -= d.lift_per_sway[t] * f.facet_tangent_x[t];
@@ -515,13 +538,14 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
         const Vector6<double> dp0_dnu = dp_dnu_of(mt0, tangential0);
         const Vector6<double> dpl_dnu = dp_dnu_of(mt, tangential) - dp0_dnu;
         const Eigen::Vector3d dp0_dr = dp_dr_of(mt0), dpl_dr = dp_dr_of(mt) - dp0_dr;
+        const double plk = kv * pl;
         Eigen::Matrix<double, 6, 10> dw;
-        dw.template rightCols<6>() = (-area_v * h) * dp0_dnu.transpose() + (-area_v * hl) * dpl_dnu.transpose();
+        dw.template rightCols<6>() = (-area_v * h) * dp0_dnu.transpose() + (-area_v * kv * hl) * dpl_dnu.transpose();
         for (int j = 0; j < 4; ++j) {
           const Eigen::Vector3d dr(r.x().v[j], r.y().v[j], r.z().v[j]);
           Vector6<double> col = (-(area.v[j] * p0 + area_v * dp0_dr.dot(dr))) * h -
-                                (area.v[j] * pl + area_v * dpl_dr.dot(dr)) * hl;
-          col.template tail<3>() -= area_v * (p0 * dr.cross(n) + pl * dr.cross(nl));
+                                (area.v[j] * plk + area_v * kv * dpl_dr.dot(dr)) * hl;
+          col.template tail<3>() -= area_v * (p0 * dr.cross(n) + plk * dr.cross(nl));
           dw.col(j) = col;
         }
         Vector6<S> ws;
@@ -531,7 +555,7 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
         }
         S as(area_v);
         as.v.template head<4>() = area.v;
-        sink(ws, as);
+        sink(ws, wl, as);
       }
     };
     auto vertex = [&](int i) -> Vector3<G> { return f.vertex_rel[i].template cast<G>(); };
@@ -574,9 +598,12 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
   // The tree walk. `form` collects the 6 x 21 forms of the wholly wet nodes (and, with Jets,
   // of the wholly wet triangles of cut leaves); with doubles those triangles go straight
   // into `direct`. The clipped pieces go into the S sums.
+  constexpr int kLift = DisselPressureTables::kLiftPairCount;
   Eigen::Matrix<double, 6, 21> form = f.deep_form;
+  Eigen::Matrix<double, 3, kLift> form_lift = f.deep_form_lift;
   double area = f.deep_area_m2;
   Vector6<double> direct = Vector6<double>::Zero();
+  Eigen::Vector3d direct_lift = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 21, 1> products_v;
   {
     int pair = 0;
@@ -584,9 +611,11 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       for (int b = a; b < 6; ++b, ++pair) products_v[pair] = xv[4 + a] * xv[4 + b];
   }
   Vector6<S> wrench_s = Vector6<S>::Zero();
+  Eigen::Vector3d lift_s = Eigen::Vector3d::Zero();
   S area_s = S(0.0);
-  auto add_piece = [&](const Vector6<S>& w, const S& a) {
+  auto add_piece = [&](const Vector6<S>& w, const Eigen::Vector3d& wl, const S& a) {
     wrench_s += w;
+    lift_s += wl;
     area_s += a;
   };
   constexpr int kWet = 0, kDry = 1, kCut = 2;
@@ -611,12 +640,15 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       const int t = f.order[j];
       if (wet_count == 3) {
         area += f.facet_area_m2[t];
-        if constexpr (kJet)
-        {
+        if constexpr (kJet) {
           form.noalias() += f.facet_h[t] * f.facet_k[t].transpose();
           f.add_lateral(t, form);
-        } else
-          direct += f.facet_wrench(t, products_v);
+          if (track_lift) form_lift.noalias() += f.facet_form_lift(t);
+        } else {
+          double pl;
+          direct += f.facet_wrench(t, products_v, pl);
+          if (track_lift) direct_lift += f.facet_h_lateral[t] * pl;
+        }
         continue;
       }
       wet_pieces(t, w0, w1, w2, add_piece);
@@ -633,11 +665,13 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
     if (s0.kind == DisselPressureTables::kDeep) {
       if (st0 == kWet) continue;
       form -= f.node_form[start];
+      if (track_lift) form_lift -= f.node_form_lift[start];
       area -= s0.area_m2;
     }
     if (st0 == kDry) continue;
     if (st0 == kWet) {
       form += f.node_form[start];
+      if (track_lift) form_lift += f.node_form_lift[start];
       area += s0.area_m2;
       continue;
     }
@@ -652,6 +686,7 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       if (st == kDry) continue;
       if (st == kWet) {
         form += f.node_form[i];
+        if (track_lift) form_lift += f.node_form_lift[i];
         area += n.area_m2;
         continue;
       }
@@ -664,8 +699,12 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
     }
   }
 
-  // The form part: W_i = sum over pairs of form(i, pair) nu_a nu_b.
+  // The form part: W_i = sum over pairs of form(i, pair) nu_a nu_b, with the lift at full
+  // circulation; with track_lift, (kv - 1) times the lift's part joins it, and with Jets the
+  // derivative in kappa is added after the widening, from the lift's value at full
+  // circulation (exact: the wrench is linear in kappa). The clipped pieces are at kv already.
   Vector6<S> wrench;
+  Vector3<S> lift = Vector3<S>::Zero();
   if constexpr (kJet) {
     Eigen::Matrix<S, 21, 1> products;
     int pair = 0;
@@ -676,13 +715,40 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       for (int p = 0; p < 21; ++p) sum += form(i, p) * products[p];
       wrench[i] = sum;
     }
+    if (track_lift) {
+      for (int i = 0; i < 3; ++i) {
+        S sum = S(0.0);
+        for (int p = 0; p < kLift; ++p) sum += form_lift(i, p) * products[DisselPressureTables::kLiftPairs[p]];
+        lift[i] = sum;
+      }
+    }
   } else {
     wrench = form * products_v + direct;
+    if (track_lift) {
+      Eigen::Matrix<double, kLift, 1> lift_products_v;
+      for (int i = 0; i < kLift; ++i) lift_products_v[i] = products_v[DisselPressureTables::kLiftPairs[i]];
+      lift = form_lift * lift_products_v + direct_lift;
+    }
+  }
+  if (track_lift) {
+    for (int i = 0; i < 3; ++i) {
+      wrench[2 * i + 1] += (kv - 1.0) * lift[i];
+      lift_s[i] += value_of(lift[i]);
+    }
   }
   for (int i = 0; i < 3; ++i) {
     out.pressure.force[i] = widen<T>(S(wrench[i] + wrench_s[i]), inputs);
     out.pressure.moment[i] = widen<T>(S(wrench[i + 3] + wrench_s[i + 3]), inputs);
   }
+  // d/d kappa: kappa's own derivatives (dk has the value 0) times a lift's (Y, K, N) at full
+  // circulation.
+  const T dk = s.lift_fraction - T(kv);
+  auto add_kappa_derivative = [&](Wrench<T>& w, const Eigen::Vector3d& lift_full) {
+    w.force[1] += dk * lift_full[0];
+    w.moment[0] += dk * lift_full[1];
+    w.moment[2] += dk * lift_full[2];
+  };
+  if (kJet && track_lift) add_kappa_derivative(out.pressure, lift_s);
   out.wetted_area = widen<T>(S(area_s + area), inputs);
 
   // The blocking strip: its candidates, walked in order of the lower end of their girth
@@ -694,8 +760,9 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
   const T half_drift = T(0.5) * s.width_drift, half_roll = T(0.5) * s.width_roll;
   const double half_d = value_of(half_drift), half_r = value_of(half_roll);
   std::array<Vector6<S>, 3> bw;
+  std::array<Eigen::Vector3d, 3> bwl;
   std::array<S, 3> ba;
-  for (int c = 0; c < 3; ++c) bw[c] = Vector6<S>::Zero(), ba[c] = S(0.0);
+  for (int c = 0; c < 3; ++c) bw[c] = Vector6<S>::Zero(), bwl[c].setZero(), ba[c] = S(0.0);
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 1 ? 1.0 : -1.0;
     const bool drift_here = sign * s.leeward > 0.0, roll_here = sign * s.heeled_down > 0.0;
@@ -716,10 +783,11 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       if (!(weight > 0.0)) continue;
       const std::array<double, 3> coef =
           weight > 1.0 ? std::array<double, 3>{1.0, 0.0, 0.0} : std::array<double, 3>{bd.alpha + br.alpha, bd.beta, br.beta};
-      wet_pieces(t, w0, w1, w2, [&](const Vector6<S>& w, const S& a) {
+      wet_pieces(t, w0, w1, w2, [&](const Vector6<S>& w, const Eigen::Vector3d& wl, const S& a) {
         for (int c = 0; c < 3; ++c) {
           if (coef[c] == 0.0) continue;
           bw[c] += w * S(coef[c]);
+          bwl[c] += wl * coef[c];
           ba[c] += a * coef[c];
         }
       });
@@ -731,6 +799,7 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       out.blocked.force[i] += scale[c] * widen<T>(bw[c][i], inputs);
       out.blocked.moment[i] += scale[c] * widen<T>(bw[c][i + 3], inputs);
     }
+    if (kJet && track_lift) add_kappa_derivative(out.blocked, value_of(scale[c]) * bwl[c]);
     out.effect_area += scale[c] * widen<T>(ba[c], inputs);
   }
 }
@@ -766,7 +835,10 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
   const bool blocking = value_of(width_drift) > 0.0 || value_of(width_roll) > 0.0;
 
   // The pressure over the instantaneous wetted surface, and that of the effect strip.
-  const detail::StripSetup<T> strip{width_drift, width_roll, leeward, heeled_down, blocking};
+  // The lift at the fraction of the Kutta circulation the ship declares (partial Kutta
+  // condition, docs/dissel-hull.md): 1 the lattice's full lift, 0 none.
+  const T& kutta = params.hull_lift_fraction;
+  const detail::StripSetup<T> strip{width_drift, width_roll, leeward, heeled_down, blocking, kutta};
   detail::PressureSums<T> sums;
   if constexpr (detail::kHasFastPath<T>) {
     if (path == PressurePath::kFast && !pressure_pa && d.fast.ready)
@@ -797,7 +869,9 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
     // With the lifting surface the lateral flow and its yaw moment come from the lattice,
     // which holds the thin hull's own Munk-type moment; the thickness solution's Munk yaw
     // moment is then not added a second time (docs/dissel-hull.md, "Lift").
-    if (d.options.lift) munk.z() = T(0.0);
+    // With a fraction kappa of the Kutta circulation, the flow is kappa of the lifting one and
+    // 1 - kappa of the one without circulation, whose yaw moment is this Munk moment.
+    if (d.options.lift) munk.z() *= T(1.0) - kutta;
     out.moment -= k.angular_velocity.cross(angular) + munk;
     int pair = 0;
     for (int a = 0; a < 6; ++a) {
