@@ -1,5 +1,6 @@
 // Bad input to the inverse: each case gets an InputError that names the file and the line,
 // or a flagged result; never a silent answer.
+#include <stdexcept>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -119,6 +120,14 @@ TEST(InverseInput, NoiseEstimatedFromTheTrack) {
     t.y_m.push_back(0.001 * i * i + n(gen));
   }
   EXPECT_NEAR(estimate_position_noise(t), 0.5, 0.06);
+}
+
+TEST(InverseInput, RudderPriorNames) {
+  // The names the CLI and the report campaigns accept, and nothing else.
+  EXPECT_EQ(rudder_prior_from_name(kRudderPriorNames[0]), InverseOptions::RudderPrior::kSmooth);
+  EXPECT_EQ(rudder_prior_from_name("held"), InverseOptions::RudderPrior::kHeld);
+  EXPECT_THROW(rudder_prior_from_name("stepwise"), std::invalid_argument);
+  EXPECT_THROW(rudder_prior_from_name("Held"), std::invalid_argument);
 }
 
 }  // namespace

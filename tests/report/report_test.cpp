@@ -300,6 +300,26 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   ASSERT_EQ(at(r, "/inverse").size(), 1u);
   EXPECT_TRUE(at(r, "/inverse/0/reference_rms_error_deg").is_number());
   EXPECT_TRUE(at(r, "/inverse/0/band_coverage").is_number());
+  {
+    // The error is over the knots the track determines, up to 20 s before its last fix, and
+    // again over every knot: both recomputed here from the knot values.
+    const auto& knots = at(r, "/inverse/0/knot_values");
+    const double until = at(r, "/inverse/0/reference_compared_until_s").get<double>();
+    // The track's last fix: the synthetic zigzag of tests/report/small.json, its 10 s approach
+    // (the default approach_time_s) and 30 s, fixes from 0.
+    EXPECT_NEAR(until, 40.0 - 20.0, 1e-9);
+    double sum = 0, sum_all = 0;
+    int n = 0;
+    for (const auto& k : knots) {
+      const double e = k["rudder_deg"].get<double>() - k["reference_deg"].get<double>();
+      sum_all += e * e;
+      if (k["time_s"].get<double>() <= until) sum += e * e, ++n;
+    }
+    ASSERT_GT(n, 0);
+    ASSERT_LT(n, int(knots.size()));
+    EXPECT_NEAR(at(r, "/inverse/0/reference_rms_error_deg").get<double>(), std::sqrt(sum / n), 1e-9);
+    EXPECT_NEAR(at(r, "/inverse/0/reference_rms_error_all_knots_deg").get<double>(), std::sqrt(sum_all / double(knots.size())), 1e-9);
+  }
   EXPECT_EQ(at(r, "/inverse/0/rudder_prior"), "smooth");  // the default prior, said in the report
   EXPECT_TRUE(at(r, "/inverse/0/initial_rudder_deg").is_null());
   // Calibration: fitted constant, intervals, correlation, cross-validation.

@@ -165,7 +165,7 @@ int run(const InvertOptions& o) {
   io.segment_s = o.segment_s;
   io.time_step_s = o.time_step_s;
   io.smoothing_weight = o.smoothing_weight;
-  io.rudder_prior = o.rudder_prior == "held" ? InverseOptions::RudderPrior::kHeld : InverseOptions::RudderPrior::kSmooth;
+  io.rudder_prior = rudder_prior_from_name(o.rudder_prior);
   io.steady_start = !o.unsteady_start;
   if (o.initial_rudder_deg) {
     if (!std::isfinite(*o.initial_rudder_deg) || std::abs(*o.initial_rudder_deg) > 90.0)
@@ -235,7 +235,7 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
   sub->add_option("--rudder-prior", o->rudder_prior,
                   "smooth (default: second differences, an autopilot or a smooth history) or held (total "
                   "variation: holds joined by moves, as in zigzags, turning circles and a helmsman's steps)")
-      ->check(CLI::IsMember({"smooth", "held"}));
+      ->check(CLI::IsMember(std::vector<std::string>(kRudderPriorNames.begin(), kRudderPriorNames.end())));
   sub->add_option("--initial-rudder-deg", o->initial_rudder_deg,
                   "The rudder angle at the first fix when known (0 for a standard manoeuvre's approach), held within "
                   "0.5 deg [deg]");

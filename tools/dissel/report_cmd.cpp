@@ -239,6 +239,7 @@ Json constants_table(const Ship& ship, const Json& file_json, const Json& overri
 std::string pointer_of_constant(const std::string& name) {
   if (name == "k_s" || name == "slipstream_factor") return "/model_constants/slipstream_factor";
   if (name == "cross_flow_drag") return "/forces/hull/dissel/cross_flow_drag";
+  if (name == "lift_fraction") return "/forces/hull/dissel/lift_fraction";
   for (const char* family : {"rudder_blocking", "hull_blocking"}) {
     const std::string prefix = std::string(family) + ".c";
     if (name.rfind(prefix, 0) == 0) {
@@ -602,7 +603,7 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   io.noise_m = c.noise_m;
   if (!io.noise_m && c.synthetic && c.synthetic_noise_m > 0) io.noise_m = c.synthetic_noise_m;
   io.knot_spacing_s = c.knot_spacing_s;
-  io.rudder_prior = c.rudder_prior == "held" ? InverseOptions::RudderPrior::kHeld : InverseOptions::RudderPrior::kSmooth;
+  io.rudder_prior = rudder_prior_from_name(c.rudder_prior);
   if (c.initial_rudder_deg) io.initial_rudder_rad = *c.initial_rudder_deg * kDeg;
   io.num_threads = 2;
   const InverseResult r = invert_track(model, model.parameters, in.track, io);
@@ -616,8 +617,24 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
             {"initial_rudder_deg", c.initial_rudder_deg ? Json(*c.initial_rudder_deg) : Json(nullptr)}};
   Json knots = Json::array();
   InversePlotData pd;
-  double sum = 0, maxe = 0;
-  int covered = 0, n = 0;
+  // Against the reference: over the knots the track determines, all but those of the last
+  // kUndeterminedEnd_s (a rudder change there has barely moved the ship by the last fix;
+  // docs/report.md), and over every knot.
+  constexpr double kUndeterminedEnd_s = 20.0;
+  const double determined_until_s = in.track.time_s.back() - kUndeterminedEnd_s;
+  struct ErrorSums {
+    double sum = 0, max = 0;
+    int n = 0, covered = 0;
+    void add(double e, bool in_band) {
+      sum += e * e;
+      max = std::max(max, std::abs(e));
+      ++n;
+      covered += in_band;
+    }
+    Json rms() const { return n ? Json(std::sqrt(sum / n)) : Json(nullptr); }
+    Json largest() const { return n ? Json(max) : Json(nullptr); }
+    Json coverage() const { return n ? Json(double(covered) / n) : Json(nullptr); }
+  } determined, all;
   for (std::size_t k = 0; k < r.knot_time_s.size(); ++k) {
     Json kj = {{"time_s", r.knot_time_s[k]}, {"rudder_deg", r.rudder_rad[k] / kDeg}, {"lo_deg", finite(r.rudder_lo_rad[k] / kDeg)},
                {"hi_deg", finite(r.rudder_hi_rad[k] / kDeg)}};
@@ -625,10 +642,9 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
       const double ref = interpolate(in.ref_time_s, in.ref_deg, r.knot_time_s[k]);
       kj["reference_deg"] = ref;
       const double e = r.rudder_rad[k] / kDeg - ref;
-      sum += e * e;
-      maxe = std::max(maxe, std::abs(e));
-      ++n;
-      if (ref >= r.rudder_lo_rad[k] / kDeg && ref <= r.rudder_hi_rad[k] / kDeg) ++covered;
+      const bool in_band = ref >= r.rudder_lo_rad[k] / kDeg && ref <= r.rudder_hi_rad[k] / kDeg;
+      all.add(e, in_band);
+      if (r.knot_time_s[k] <= determined_until_s) determined.add(e, in_band);
     }
     knots.push_back(kj);
     pd.knot_time_s.push_back(r.knot_time_s[k]);
@@ -636,9 +652,13 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
     pd.lo_deg.push_back(r.rudder_lo_rad[k] / kDeg);
     pd.hi_deg.push_back(r.rudder_hi_rad[k] / kDeg);
   }
-  j["reference_rms_error_deg"] = n ? Json(std::sqrt(sum / n)) : Json(nullptr);
-  j["reference_max_error_deg"] = n ? Json(maxe) : Json(nullptr);
-  j["band_coverage"] = n ? Json(double(covered) / n) : Json(nullptr);
+  j["reference_rms_error_deg"] = determined.rms();
+  j["reference_max_error_deg"] = determined.largest();
+  j["band_coverage"] = determined.coverage();
+  j["reference_compared_until_s"] = determined.n ? Json(determined_until_s) : Json(nullptr);
+  j["reference_rms_error_all_knots_deg"] = all.rms();
+  j["reference_max_error_all_knots_deg"] = all.largest();
+  j["band_coverage_all_knots"] = all.coverage();
   j["knot_values"] = knots;
   pd.reference_time_s = in.ref_time_s;
   pd.reference_deg = in.ref_deg;

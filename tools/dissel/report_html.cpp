@@ -272,9 +272,13 @@ void inverse_section(std::ostringstream& h, const Page& p) {
              {{"fixes", "fixes"}, {"speed_m_s", "approach speed (m/s)"}, {"noise_m", "position noise (m)"},
               {"knots", "rudder knots"}, {"knot_spacing_s", "knot spacing (s)"}, {"rms_track_error_m", "re-simulated track RMS error (m)"},
               {"outliers", "outlier fixes"}, {"max_rudder_sigma_deg", "largest rudder standard deviation (deg)"},
+              {"reference_compared_until_s", "compared with the reference up to (s; the last twenty seconds of the track are left out)"},
               {"reference_rms_error_deg", "rudder RMS error against the reference (deg)"},
               {"reference_max_error_deg", "largest rudder error against the reference (deg)"},
-              {"band_coverage", "share of knots whose band holds the reference"}});
+              {"band_coverage", "share of knots whose band holds the reference"},
+              {"reference_rms_error_all_knots_deg", "rudder RMS error, every knot, the end of the track included (deg)"},
+              {"reference_max_error_all_knots_deg", "largest rudder error, every knot (deg)"},
+              {"band_coverage_all_knots", "share of every knot whose band holds the reference"}});
     h << p.figure(b + "/plot", "recovered rudder with band");
   }
 }

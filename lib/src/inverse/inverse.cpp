@@ -43,6 +43,7 @@ ModelParameters<Jet> jet_parameters(const ModelParameters<double>& p) {
   q.rudder_blocking_terms = p.rudder_blocking_terms;
   q.slipstream_factor = Jet(p.slipstream_factor);
   q.hull_cross_flow_drag = Jet(p.hull_cross_flow_drag);
+  q.hull_lift_fraction = Jet(p.hull_lift_fraction);
   return q;
 }
 
@@ -1538,6 +1539,12 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
   judge_fit(s, out);
   if (out.status.empty()) out.status = out.well_determined && !first_angle_moved ? "ok" : "poorly_determined";
   return out;
+}
+
+InverseOptions::RudderPrior rudder_prior_from_name(const std::string& name) {
+  if (name == kRudderPriorNames[0]) return InverseOptions::RudderPrior::kSmooth;
+  if (name == kRudderPriorNames[1]) return InverseOptions::RudderPrior::kHeld;
+  throw std::invalid_argument("unknown rudder prior \"" + name + "\" (expected \"smooth\" or \"held\")");
 }
 
 }  // namespace dissel

@@ -9,6 +9,7 @@
 // Design, figures and limits: docs/inverse.md.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,11 @@ struct InverseOptions {
 
   bool compute_covariance = true;
 };
+
+// The rudder priors' names in campaign files and on the command line ("smooth", "held").
+inline constexpr std::array<const char*, 2> kRudderPriorNames = {"smooth", "held"};
+// The prior of a name of kRudderPriorNames; std::invalid_argument for any other.
+InverseOptions::RudderPrior rudder_prior_from_name(const std::string& name);
 
 // An interval where a steering-gear limit is active.
 struct ActiveLimit {
