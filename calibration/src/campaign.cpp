@@ -486,6 +486,16 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
                        quoted(name) + (ship_json.contains(ptr) ? ", which is not a number" : ", which the ship file does not have"));
     if (name.rfind("/model_constants", 0) == 0)
       throw InputError(source, location, "k_s, hull_blocking.cN or rudder_blocking.cN for the model constants", quoted(name));
+    // The pointers of the named hull constants are those constants: the same bounds check, no
+    // rebuild per evaluation, and an alias of the name is found (each constant once).
+    if (name == "/forces/hull/dissel/cross_flow_drag") {
+      t.kind = ConstantTarget::Kind::kCrossFlow;
+      return t;
+    }
+    if (name == "/forces/hull/dissel/lift_fraction") {
+      t.kind = ConstantTarget::Kind::kLiftFraction;
+      return t;
+    }
     t.kind = ConstantTarget::Kind::kShipPointer;
     t.pointer = name;
     return t;
@@ -547,6 +557,22 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       // A fraction of the Kutta circulation: the ship file accepts 0 to 1 only.
       if (s.lower < 0.0) throw InputError(source, o.pointer() + "/lower", "a lift_fraction bound of at least 0", format_number(s.lower));
       if (s.upper > 1.0) throw InputError(source, o.pointer() + "/upper", "a lift_fraction bound of at most 1", format_number(s.upper));
+    }
+    if (c.targets.back().kind == ConstantTarget::Kind::kCrossFlow && s.lower < 0.0)
+      throw InputError(source, o.pointer() + "/lower", "a cross_flow_drag bound of at least 0 (a drag coefficient)", format_number(s.lower));
+    if (c.targets.back().kind == ConstantTarget::Kind::kShipPointer) {
+      // A bound the ship file refuses would fail every evaluation near it: say so now, with
+      // the ship file's own reason. (The hull is not rebuilt for this check.)
+      for (const auto& [key, value] : {std::pair{"lower", s.lower}, std::pair{"upper", s.upper}}) {
+        nlohmann::json j = c.ship_json;
+        j[nlohmann::json::json_pointer(s.name)] = value;
+        try {
+          (void)parse_ship_json(c, j, false);
+        } catch (const InputError& e) {
+          throw InputError(source, o.pointer() + "/" + key, "a bound that the ship file accepts at " + s.name,
+                           format_number(value) + ", which it refuses: expected " + e.expected() + ", found " + e.found());
+        }
+      }
     }
     if (auto v = o.optional("start")) {
       s.start = v->number("a finite start");

@@ -537,6 +537,9 @@ TEST(BadInput, CampaignFaultsAreClearErrors) {
                      "a lift_fraction bound of at most 1");
   expect_input_error(minimal_campaign(R"([{"name": "lift_fraction", "lower": -0.5, "upper": 1, "start": 0.9}])", kTurn),
                      "a lift_fraction bound of at least 0");
+  // A pointer constant's bounds are checked by the ship file's own rules, before any run.
+  expect_input_error(minimal_campaign(R"([{"name": "/rudders/0/area_m2", "lower": -0.01, "upper": 0.1}])", kTurn),
+                     "/constants/0/lower: expected a bound that the ship file accepts at /rudders/0/area_m2");
   const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
   expect_input_error(minimal_campaign(ks, "[]"), "at least one data set");
   expect_input_error(minimal_campaign(ks, R"([{"type": "turning", "speed_m_s": 1, "runs": []}])"), "at least one run");
@@ -557,6 +560,30 @@ TEST(BadInput, CampaignFaultsAreClearErrors) {
   const std::string unmeasured = write_temp("unmeasured.csv", "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN\na,0,10,0,2,\n");
   expect_input_error(minimal_campaign(ks, R"([{"type": "captive", "file": ")" + unmeasured + R"(", "components": ["sway_kN"], "relative_uncertainty": 0.1}])"),
                      "at least one run with a measured");
+}
+
+TEST(Constants, PointersOfTheNamedHullConstantsAreThoseConstants) {
+  // /forces/hull/dissel/cross_flow_drag is cross_flow_drag: no rebuild, its bounds check, and
+  // naming it twice (once by name, once by pointer) is refused.
+  const std::string head = R"({"ship": ")" + test::project_path("data/ships/wigley.json") + R"(",
+    "ship_overrides": {"/forces": {"hull": {"model": "dissel", "dissel": {"cross_flow_drag": 0.3, "lift_fraction": 0.9}}}},
+    "data": [{"type": "turning", "speed_m_s": 1, "runs": [{"run": "a", "rudder_deg": 35, "measured": {"advance_lpp": 3},
+              "uncertainty": {"advance_lpp": 0.1}}]}], "constants": )";
+  const Campaign c = parse_campaign_text(
+      head + R"([{"name": "/forces/hull/dissel/cross_flow_drag", "lower": 0, "upper": 1},
+                 {"name": "/forces/hull/dissel/lift_fraction", "lower": 0.5, "upper": 1}]})", "wigley.json", {});
+  ASSERT_EQ(c.targets.size(), 2u);
+  EXPECT_EQ(c.targets[0].kind, ConstantTarget::Kind::kCrossFlow);
+  EXPECT_EQ(c.targets[1].kind, ConstantTarget::Kind::kLiftFraction);
+  EXPECT_EQ(c.constants[0].start, 0.3);
+  EXPECT_EQ(c.constants[1].start, 0.9);
+  EXPECT_EQ(ship_with_constants(c, {0.7, 0.6}).forces.hull.dissel.lift_fraction, 0.6);
+  expect_input_error(head + R"([{"name": "cross_flow_drag", "lower": 0, "upper": 1},
+                                {"name": "/forces/hull/dissel/cross_flow_drag", "lower": 0, "upper": 1}]})",
+                     "an alias of cross_flow_drag");
+  expect_input_error(head + R"([{"name": "/forces/hull/dissel/lift_fraction", "lower": 0.5, "upper": 1.5}]})",
+                     "a lift_fraction bound of at most 1");
+  expect_input_error(head + R"([{"name": "cross_flow_drag", "lower": -1, "upper": 1}]})", "a cross_flow_drag bound of at least 0");
 }
 
 TEST(BadInput, OffsetFaultsNameTheFileAndTheField) {
