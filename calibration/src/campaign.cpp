@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -109,6 +110,31 @@ nlohmann::json::json_pointer pointer_of(const std::string& text, const std::stri
   } catch (const std::exception& e) {
     throw InputError(source, location, "a JSON pointer (RFC 6901) such as /forces/rudder/mmg/f_alpha",
                      quoted(text) + " (" + e.what() + ")");
+  }
+}
+
+// The pointers a pattern names: "*" in place of an array index stands for each element of
+// that array (an RFC 6901 pointer has no wildcard; "*" is never an array index). Paths that
+// lead to nothing are dropped; the caller checks what is left.
+void expand_pointer_pattern(const nlohmann::json& node, const std::vector<std::string>& tokens, std::size_t i,
+                            const std::string& prefix, std::vector<std::string>& out) {
+  if (i == tokens.size()) {
+    out.push_back(prefix);
+    return;
+  }
+  const std::string& t = tokens[i];
+  if (t == "*" && node.is_array()) {
+    for (std::size_t k = 0; k < node.size(); ++k)
+      expand_pointer_pattern(node[k], tokens, i + 1, prefix + "/" + std::to_string(k), out);
+    return;
+  }
+  const std::string next = prefix + "/" + json_pointer_token(t);
+  if (node.is_object() && node.contains(t)) {
+    expand_pointer_pattern(node.at(t), tokens, i + 1, next, out);
+  } else if (node.is_array() && !t.empty() && t.size() < 10 &&
+             std::all_of(t.begin(), t.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; }) &&
+             std::stoul(t) < node.size()) {
+    expand_pointer_pattern(node[std::stoul(t)], tokens, i + 1, next, out);
   }
 }
 
@@ -481,6 +507,26 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
   }
   if (!name.empty() && name[0] == '/') {
     const auto ptr = pointer_of(name, source, location);
+    std::vector<std::string> tokens;
+    for (nlohmann::json::json_pointer p = ptr; !p.empty(); p = p.parent_pointer()) tokens.insert(tokens.begin(), p.back());
+    if (std::find(tokens.begin(), tokens.end(), "*") != tokens.end()) {
+      if (name.rfind("/model_constants", 0) == 0 || name.rfind("/forces/hull/dissel", 0) == 0)
+        throw InputError(source, location, "a pattern outside /model_constants and /forces/hull/dissel (name those constants)", quoted(name));
+      t.kind = ConstantTarget::Kind::kShipPointer;
+      t.pointer = name;
+      expand_pointer_pattern(ship_json, tokens, 0, "", t.pointers);
+      std::erase_if(t.pointers, [&](const std::string& q) { return !ship_json.at(nlohmann::json::json_pointer(q)).is_number(); });
+      if (t.pointers.empty())
+        throw InputError(source, location, "a pattern (\"*\" for each element of an array) that matches numbers in the ship file",
+                         quoted(name) + ", which matches none");
+      const double first = ship_json.at(nlohmann::json::json_pointer(t.pointers[0])).get<double>();
+      for (const std::string& q : t.pointers)
+        if (ship_json.at(nlohmann::json::json_pointer(q)).get<double>() != first)
+          throw InputError(source, location, "a pattern whose numbers are all equal (they are fitted as one constant)",
+                           quoted(name) + ": " + format_number(first) + " at " + t.pointers[0] + " and " +
+                               format_number(ship_json.at(nlohmann::json::json_pointer(q)).get<double>()) + " at " + q);
+      return t;
+    }
     if (!ship_json.contains(ptr) || !ship_json.at(ptr).is_number())
       throw InputError(source, location, "a JSON pointer to a number that the ship file declares",
                        quoted(name) + (ship_json.contains(ptr) ? ", which is not a number" : ", which the ship file does not have"));
@@ -498,6 +544,7 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
     }
     t.kind = ConstantTarget::Kind::kShipPointer;
     t.pointer = name;
+    t.pointers = {name};
     return t;
   }
   throw InputError(source, location,
@@ -565,7 +612,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       // the ship file's own reason. (The hull is not rebuilt for this check.)
       for (const auto& [key, value] : {std::pair{"lower", s.lower}, std::pair{"upper", s.upper}}) {
         nlohmann::json j = c.ship_json;
-        j[nlohmann::json::json_pointer(s.name)] = value;
+        for (const std::string& q : c.targets.back().pointers) j[nlohmann::json::json_pointer(q)] = value;
         try {
           (void)parse_ship_json(c, j, false);
         } catch (const InputError& e) {
@@ -587,7 +634,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
         case ConstantTarget::Kind::kLiftFraction: s.start = c.ship.forces.hull.dissel.lift_fraction; break;
         case ConstantTarget::Kind::kHullBlocking: s.start = term(m.hull_blocking, t.index); break;
         case ConstantTarget::Kind::kRudderBlocking: s.start = term(m.rudder_blocking, t.index); break;
-        case ConstantTarget::Kind::kShipPointer: s.start = c.ship_json.at(nlohmann::json::json_pointer(t.pointer)).get<double>(); break;
+        case ConstantTarget::Kind::kShipPointer: s.start = c.ship_json.at(nlohmann::json::json_pointer(t.pointers[0])).get<double>(); break;
       }
     }
     if (s.start < s.lower || s.start > s.upper)
@@ -598,7 +645,11 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       if (e.name == s.name) o["name"].fail("each constant once");
     for (std::size_t k = 0; k + 1 < c.targets.size(); ++k) {
       const ConstantTarget &a = c.targets[k], &b = c.targets.back();
-      if (a.kind == b.kind && a.index == b.index && a.pointer == b.pointer) o["name"].fail("each constant once (an alias of " + c.constants[k].name + ")");
+      const bool shared = std::any_of(a.pointers.begin(), a.pointers.end(), [&](const std::string& q) {
+        return std::find(b.pointers.begin(), b.pointers.end(), q) != b.pointers.end();
+      });
+      if ((a.kind == b.kind && a.index == b.index && a.pointer == b.pointer) || shared)
+        o["name"].fail("each constant once (an alias of " + c.constants[k].name + ")");
     }
     c.constants.push_back(s);
   }
@@ -679,8 +730,7 @@ Ship ship_with_constants(const Campaign& c, const std::vector<double>& theta) {
   if (has_pointer_targets(c)) {
     nlohmann::json j = c.ship_json;
     for (std::size_t k = 0; k < c.targets.size(); ++k)
-      if (c.targets[k].kind == ConstantTarget::Kind::kShipPointer)
-        j[nlohmann::json::json_pointer(c.targets[k].pointer)] = theta[k];
+      for (const std::string& q : c.targets[k].pointers) j[nlohmann::json::json_pointer(q)] = theta[k];
     s = parse_ship_json(c, j, pointer_touches_hull(c));
   } else {
     s = c.ship;

@@ -586,6 +586,40 @@ TEST(Constants, PointersOfTheNamedHullConstantsAreThoseConstants) {
   expect_input_error(head + R"([{"name": "cross_flow_drag", "lower": -1, "upper": 1}]})", "a cross_flow_drag bound of at least 0");
 }
 
+TEST(Constants, AStarPatternFitsEveryElementAsOneConstant) {
+  // "/rudders/*/position_m/2": the height of each of twin rudders, one constant.
+  const std::string twin = R"({"name": "port", "area_m2": 0.03, "position_m": [0.0, 0.1, 0.2], "span_m": 0.2,
+      "root_chord_m": 0.15, "tip_chord_m": 0.15, "max_angle_deg": 35, "max_rate_deg_s": 15.8},
+     {"name": "starboard", "area_m2": 0.03, "position_m": [0.0, -0.1, 0.2], "span_m": 0.2,
+      "root_chord_m": 0.15, "tip_chord_m": 0.15, "max_angle_deg": 35, "max_rate_deg_s": 15.8})";
+  auto campaign = [&](const std::string& rudders, const std::string& constants) {
+    return R"({"ship": ")" + test::project_path("data/ships/kvlcc2-l7.json") + R"(", "ship_overrides": {"/rudders": [)" +
+           rudders + R"(]}, "constants": )" + constants + R"(, "data": )" + kTurn + "}";
+  };
+  const Campaign c = parse_campaign_text(
+      campaign(twin, R"([{"name": "/rudders/*/position_m/2", "lower": 0.1, "upper": 0.3}])"), "twin.json", {});
+  ASSERT_EQ(c.targets.size(), 1u);
+  EXPECT_EQ(c.targets[0].pointers, (std::vector<std::string>{"/rudders/0/position_m/2", "/rudders/1/position_m/2"}));
+  EXPECT_EQ(c.constants[0].start, 0.2);
+  const Ship s = ship_with_constants(c, {0.25});
+  ASSERT_EQ(s.rudders.size(), 2u);
+  EXPECT_EQ(s.rudders[0].position_m.z(), 0.25);
+  EXPECT_EQ(s.rudders[1].position_m.z(), 0.25);
+  EXPECT_EQ(s.rudders[1].position_m.y(), -0.1);
+  // Refused: numbers that differ (one constant cannot hold both), a pattern that matches no
+  // number, an overlap with another constant, a bound that one of them refuses.
+  expect_input_error(campaign(twin, R"([{"name": "/rudders/*/position_m/1", "lower": -1, "upper": 1}])"),
+                     "a pattern whose numbers are all equal");
+  expect_input_error(campaign(twin, R"([{"name": "/rudders/*/no_such", "lower": 0, "upper": 1}])"), "which matches none");
+  expect_input_error(campaign(twin, R"([{"name": "/rudders/*/position_m/2", "lower": 0.1, "upper": 0.3},
+                                        {"name": "/rudders/1/position_m/2", "lower": 0.1, "upper": 0.3}])"),
+                     "an alias of /rudders/*/position_m/2");
+  expect_input_error(campaign(twin, R"([{"name": "/rudders/*/area_m2", "lower": -0.01, "upper": 0.05}])"),
+                     "a bound that the ship file accepts");
+  expect_input_error(campaign(twin, R"([{"name": "/model_constants/rudder_blocking/c/*", "lower": 0, "upper": 1}])"),
+                     "a pattern outside /model_constants");
+}
+
 TEST(BadInput, OffsetFaultsNameTheFileAndTheField) {
   const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
   const std::string csv = write_temp("offsets.csv",

@@ -32,11 +32,15 @@ namespace dissel::calibration {
 struct ConstantTarget {
   enum class Kind { kSlipstream, kHullBlocking, kRudderBlocking, kCrossFlow, kLiftFraction, kShipPointer } kind = Kind::kSlipstream;
   int index = 0;        // blocking term: c1 -> 0, c3 -> 1, ...
-  std::string pointer;  // kShipPointer: the JSON pointer into the ship file
+  std::string pointer;  // kShipPointer: the JSON pointer into the ship file, as named (may hold "*")
+  // kShipPointer: the numbers it sets. One, or with "*" in place of an array index, that
+  // index's every element ("/rudders/*/position_m/2": each rudder's height, fitted as one).
+  std::vector<std::string> pointers;
 };
 
 // Parses a constant's name; InputError(source, location, ...) listing the accepted forms
-// for an unknown one, and for a pointer that names no number in `ship_json`.
+// for an unknown one, for a pointer that names no number in `ship_json`, and for a "*"
+// pattern that matches nothing or numbers of different values.
 ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json& ship_json,
                                    const std::string& source, const std::string& location);
 
