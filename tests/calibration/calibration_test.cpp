@@ -14,6 +14,7 @@
 #include "dissel/calibration/campaign.h"
 #include "dissel/calibration/fit.h"
 #include "dissel/core/error.h"
+#include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
 #include "support/test_util.h"
 
@@ -618,6 +619,59 @@ TEST(Constants, AStarPatternFitsEveryElementAsOneConstant) {
                      "a bound that the ship file accepts");
   expect_input_error(campaign(twin, R"([{"name": "/model_constants/rudder_blocking/c/*", "lower": 0, "upper": 1}])"),
                      "a pattern outside /model_constants");
+}
+
+TEST(CampaignFiles, EveryShippedCampaignLoads) {
+  // Each file under calibration/ is read as `dissel calibrate` reads it: a study that rots
+  // (a renamed constant, a moved data file) fails here, not in a user's hands.
+  int loaded = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::project_path("calibration"))) {
+    if (e.path().extension() != ".json") continue;
+    try {
+      const Campaign c = load_campaign(e.path().string());
+      EXPECT_FALSE(c.constants.empty()) << e.path();
+      EXPECT_FALSE(c.cases.empty()) << e.path();
+      ++loaded;
+    } catch (const InputError& err) {
+      if (std::string(err.what()).find("/shared/data/") != std::string::npos) continue;  // ../shared not here
+      ADD_FAILURE() << err.what();
+    }
+  }
+  EXPECT_GE(loaded, 1);
+}
+
+TEST(CampaignFiles, The5514CampaignReproducesTheCommittedCalibratedShip) {
+  // data/ships/5514-calibrated.json is what `dissel calibrate calibration/5514.json` writes
+  // (docs/calibration.md): rerun the fit (without the leave-one-out, which does not touch the
+  // constants) and compare every fitted constant. A changed hull model, data file or
+  // optimiser that moves them fails here until the ship is regenerated.
+  const std::string campaign = test::project_path("calibration/5514.json");
+  const Campaign c = [&] {
+    try {
+      return load_campaign(campaign);
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find("5514_captive.csv") != std::string::npos) return Campaign{};
+      throw;
+    }
+  }();
+  if (c.constants.empty()) GTEST_SKIP() << "../shared/data/5514_captive.csv is not there: calibration/5514.json needs it";
+  FitOptions o = c.fit;
+  o.cross_validation = "none";
+  const Problem p = make_problem(c);
+  const FitResult r = fit(p, o, campaign);
+  ASSERT_EQ(r.status, "converged") << r.message;
+  const Ship fitted = calibrated_ship(c, r, "test", "summary.json");
+  const Ship committed = load_ship(test::project_path("data/ships/5514-calibrated.json"));
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-5 * std::max(1.0, std::abs(b)); };
+  EXPECT_PRED2(near, fitted.constants.slipstream_factor, committed.constants.slipstream_factor);
+  EXPECT_PRED2(near, fitted.forces.hull.dissel.cross_flow_drag, committed.forces.hull.dissel.cross_flow_drag);
+  EXPECT_PRED2(near, fitted.forces.hull.dissel.lift_fraction, committed.forces.hull.dissel.lift_fraction);
+  ASSERT_EQ(fitted.constants.hull_blocking.c.size(), committed.constants.hull_blocking.c.size());
+  for (std::size_t k = 0; k < fitted.constants.hull_blocking.c.size(); ++k)
+    EXPECT_PRED2(near, fitted.constants.hull_blocking.c[k], committed.constants.hull_blocking.c[k]) << k;
+  ASSERT_EQ(fitted.constants.rudder_blocking.c.size(), committed.constants.rudder_blocking.c.size());
+  for (std::size_t k = 0; k < fitted.constants.rudder_blocking.c.size(); ++k)
+    EXPECT_EQ(fitted.constants.rudder_blocking.c[k], committed.constants.rudder_blocking.c[k]) << k;  // kept at 0
 }
 
 TEST(BadInput, OffsetFaultsNameTheFileAndTheField) {
