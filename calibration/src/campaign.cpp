@@ -482,16 +482,18 @@ std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603u
 ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json& ship_json,
                                    const std::string& source, const std::string& location) {
   ConstantTarget t;
-  if (name == "k_s" || name == "slipstream_factor") {
-    t.kind = ConstantTarget::Kind::kSlipstream;
-    return t;
-  }
-  if (name == "cross_flow_drag") {
+  // The pointers of the named hull constants are those constants: the same bounds check, no
+  // rebuild per evaluation, and an alias of the name is found (each constant once).
+  if (name == "cross_flow_drag" || name == "/forces/hull/dissel/cross_flow_drag") {
     t.kind = ConstantTarget::Kind::kCrossFlow;
     return t;
   }
-  if (name == "lift_fraction") {
+  if (name == "lift_fraction" || name == "/forces/hull/dissel/lift_fraction") {
     t.kind = ConstantTarget::Kind::kLiftFraction;
+    return t;
+  }
+  if (name == "k_s" || name == "slipstream_factor") {
+    t.kind = ConstantTarget::Kind::kSlipstream;
     return t;
   }
   for (const auto& [prefix, kind] : {std::pair{std::string("rudder_blocking.c"), ConstantTarget::Kind::kRudderBlocking},
@@ -532,16 +534,6 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
                        quoted(name) + (ship_json.contains(ptr) ? ", which is not a number" : ", which the ship file does not have"));
     if (name.rfind("/model_constants", 0) == 0)
       throw InputError(source, location, "k_s, hull_blocking.cN or rudder_blocking.cN for the model constants", quoted(name));
-    // The pointers of the named hull constants are those constants: the same bounds check, no
-    // rebuild per evaluation, and an alias of the name is found (each constant once).
-    if (name == "/forces/hull/dissel/cross_flow_drag") {
-      t.kind = ConstantTarget::Kind::kCrossFlow;
-      return t;
-    }
-    if (name == "/forces/hull/dissel/lift_fraction") {
-      t.kind = ConstantTarget::Kind::kLiftFraction;
-      return t;
-    }
     t.kind = ConstantTarget::Kind::kShipPointer;
     t.pointer = name;
     t.pointers = {name};
