@@ -6,14 +6,21 @@
 #include <sstream>
 
 #include <cmath>
+#include <algorithm>
+#include <array>
+#include <iostream>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "dissel/calibration/campaign.h"
 #include "dissel/calibration/fit.h"
 #include "dissel/core/error.h"
+#include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
 #include "support/test_util.h"
@@ -619,6 +626,74 @@ TEST(Constants, AStarPatternFitsEveryElementAsOneConstant) {
                      "a bound that the ship file accepts");
   expect_input_error(campaign(twin, R"([{"name": "/model_constants/rudder_blocking/c/*", "lower": 0, "upper": 1}])"),
                      "a pattern outside /model_constants");
+}
+
+// ---- What the 5514 data allow (docs/calibration.md, "Studies") -------------------------
+
+// The minimax (Chebyshev) fit of y = a x + b to three points in relative error: it
+// equioscillates, y_i - a x_i - b = s_i h |w_i| with s = (+, -, +) or (-, +, -) over the
+// points in x order; h >= 0 is the smallest largest relative miss.
+double minimax_line_three(std::array<std::array<double, 3>, 3> p) {  // {x, y, w}
+  std::sort(p.begin(), p.end());
+  double best = 0.0;
+  for (double sign : {1.0, -1.0}) {
+    Eigen::Matrix3d m;
+    Eigen::Vector3d r;
+    for (int i = 0; i < 3; ++i) {
+      m.row(i) << p[std::size_t(i)][0], 1.0, (i % 2 == 0 ? sign : -sign) * std::abs(p[std::size_t(i)][2]);
+      r[i] = p[std::size_t(i)][1];
+    }
+    const Eigen::Vector3d x = m.fullPivLu().solve(r);
+    if (x[2] >= 0.0) best = std::max(best, x[2]);
+  }
+  return best;
+}
+
+TEST(CaptiveData5514, NoYawLinearInSmallDriftMeetsTwoPercentOnTheSmallDriftRows) {
+  const std::string file = test::project_path("../shared/data/5514_captive.csv");
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data/5514_captive.csv is not there";
+  const CsvTable t = read_csv(file);
+  std::map<std::string, std::array<double, 5>> row;  // run -> beta, sway, yaw, speed, roll
+  for (std::size_t i = 0; i < t.rows.size(); ++i)
+    row[t.rows[i].cells[std::size_t(t.column("run"))]] = {t.number(i, t.column("beta_deg")), t.number(i, t.column("sway_kN")),
+                                                          t.number(i, t.column("yaw_kNm")), t.number(i, t.column("speed_kn")),
+                                                          t.number(i, t.column("roll_kNm"))};
+  auto points = [&](int component, double c, const std::vector<std::string>& runs) {
+    std::vector<std::array<double, 3>> p;
+    for (const std::string& r : runs) {
+      const auto& v = row.at(r);
+      const double scale = std::pow(18.0 / v[3], 2);  // to 18 kn by U^2 (only 1279 is slower)
+      const double y = v[std::size_t(component)] * scale;
+      p.push_back({v[0], y - c * v[0] * std::abs(v[0]), y});
+    }
+    return p;
+  };
+  auto bound = [&](int component, double c, const std::vector<std::string>& runs) {
+    const auto p = points(component, c, runs);
+    double h = 0.0;  // a 2-parameter Chebyshev fit: the largest of the three-point values
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j)
+        for (std::size_t k = j + 1; k < p.size(); ++k) h = std::max(h, minimax_line_three({p[i], p[j], p[k]}));
+    return h;
+  };
+  const std::vector<std::string> small = {"1022", "1029", "1030"}, with_16 = {"1022", "1029", "1030", "1279"};
+  // A straight line, any slope and offset (the closed forms in the docs): yaw 3.87 %, sway
+  // 1.37 %, roll 2.74 %.
+  EXPECT_NEAR(bound(2, 0.0, small), 0.0387, 0.0002);
+  EXPECT_NEAR(bound(1, 0.0, small), 0.0137, 0.0002);
+  EXPECT_NEAR(bound(4, 0.0, small), 0.0274, 0.0002);
+  // With a cross-flow term c beta|beta| of any size, and the 16 deg run: still above 3.7 % in yaw.
+  double yaw = 1.0, sway = 1.0;
+  for (int i = -2000; i <= 2000; ++i) {
+    yaw = std::min(yaw, bound(2, 1.0 * i, with_16));
+    sway = std::min(sway, bound(1, 0.01 * i, with_16));
+  }
+  EXPECT_NEAR(yaw, 0.0375, 0.0002);
+  EXPECT_NEAR(sway, 0.0104, 0.0002);
+  EXPECT_GT(yaw, 0.02);  // the paper's 1-2 % is out of reach for such a model
+  std::cout << "5514 small-drift bounds: line yaw " << 100 * bound(2, 0.0, small) << " %, sway "
+            << 100 * bound(1, 0.0, small) << " %, roll " << 100 * bound(4, 0.0, small) << " %; with c beta|beta| and run 1279: yaw " << 100 * yaw << " %, sway "
+            << 100 * sway << " %\n";
 }
 
 TEST(CampaignFiles, EveryShippedCampaignLoads) {
