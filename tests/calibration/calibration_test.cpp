@@ -572,19 +572,19 @@ TEST(BadInput, CampaignFaultsAreClearErrors) {
 
 TEST(Constants, PointersOfTheNamedHullConstantsAreThoseConstants) {
   // /forces/hull/dissel/cross_flow_drag is cross_flow_drag: no rebuild, its bounds check, and
-  // naming it twice (once by name, once by pointer) is refused.
-  const std::string head = R"({"ship": ")" + test::project_path("data/ships/wigley.json") + R"(",
-    "ship_overrides": {"/forces": {"hull": {"model": "dissel", "dissel": {"cross_flow_drag": 0.3, "lift_fraction": 0.9}}}},
+  // naming it twice (once by name, once by pointer) is refused. (The KVLCC2's MMG hull keeps
+  // the parse cheap, under the sanitizers too; its hull options keep the schema's defaults.)
+  const std::string head = R"({"ship": ")" + test::project_path("data/ships/kvlcc2-l7.json") + R"(",
     "data": [{"type": "turning", "speed_m_s": 1, "runs": [{"run": "a", "rudder_deg": 35, "measured": {"advance_lpp": 3},
               "uncertainty": {"advance_lpp": 0.1}}]}], "constants": )";
   const Campaign c = parse_campaign_text(
       head + R"([{"name": "/forces/hull/dissel/cross_flow_drag", "lower": 0, "upper": 1},
-                 {"name": "/forces/hull/dissel/lift_fraction", "lower": 0.5, "upper": 1}]})", "wigley.json", {});
+                 {"name": "/forces/hull/dissel/lift_fraction", "lower": 0.5, "upper": 1}]})", "kvlcc2.json", {});
   ASSERT_EQ(c.targets.size(), 2u);
   EXPECT_EQ(c.targets[0].kind, ConstantTarget::Kind::kCrossFlow);
   EXPECT_EQ(c.targets[1].kind, ConstantTarget::Kind::kLiftFraction);
-  EXPECT_EQ(c.constants[0].start, 0.3);
-  EXPECT_EQ(c.constants[1].start, 0.9);
+  EXPECT_EQ(c.constants[0].start, DisselHullOptions{}.cross_flow_drag);  // the ship's value: the default
+  EXPECT_EQ(c.constants[1].start, DisselHullOptions{}.lift_fraction);
   EXPECT_EQ(ship_with_constants(c, {0.7, 0.6}).forces.hull.dissel.lift_fraction, 0.6);
   expect_input_error(head + R"([{"name": "cross_flow_drag", "lower": 0, "upper": 1},
                                 {"name": "/forces/hull/dissel/cross_flow_drag", "lower": 0, "upper": 1}]})",
