@@ -1,5 +1,5 @@
 // Cost of the potential-flow hull model (docs/dissel-hull.md): the once-per-geometry double-
-// body solve on the 5415 STL (3436 facets) and on the offsets hull (5730 facets), and the
+// body solve on the 5415 STL (3436 facets) and on the offsets hull (5892 facets), and the
 // per-step pressure integration over the instantaneous wetted surface, in double and with
 // ceres::Jet derivatives (13 wide, as the inverse uses): the fast path (precomputed quadratic
 // forms, docs/dissel-hull.md "Speed") against the reference full loop, in the same run.
@@ -49,7 +49,7 @@ void BM_DoubleBody5514Offsets(benchmark::State& state) {
 }
 BENCHMARK(BM_DoubleBody5514Offsets)->Unit(benchmark::kSecond)->UseRealTime();
 
-// The 5514 with the potential-flow hull, on its own offsets hull (girth points 25: 5730
+// The 5514 with the potential-flow hull, on its own offsets hull (girth points 25: 5892
 // facets; 13 and 37 for the growth with the facet count) or on the 5415 STL (3436 facets).
 const dissel::SimulationModel& model_for(const std::string& hull) {
   static std::map<std::string, std::unique_ptr<dissel::SimulationModel>> models;

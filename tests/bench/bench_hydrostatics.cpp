@@ -1,6 +1,6 @@
 // Benchmark of the per-step hot path: exact clipping plus integration of the submerged
 // hull at random attitudes, on the 5415 STL mesh (3436 facets) and the embedded offsets mesh
-// (5730 facets): integrate_submerged (every facet, earth coordinates; double and, as the
+// (5892 facets): integrate_submerged (every facet, earth coordinates; double and, as the
 // right-hand side used to run it under the inverse, Jet<13>), and the right-hand side's
 // path, submerged_body (geometry/submerged_body.h: tree of surface moments, only the cut
 // facets clipped, derivatives in the 4 inputs chained once).

@@ -181,6 +181,70 @@ TEST_F(CliTest, CaseFileRejectsFlagsItSetsItself) {
   EXPECT_NE(r.err.find("--speed-kn"), std::string::npos) << r.err;
 }
 
+// --- every flag and every rudder order checked (a rudder order beyond the stop is refused,
+// not run at the stop; docs/frames.md)
+
+TEST_F(CliTest, RudderOrdersBeyondTheStopAreRefusedOnEveryCommand) {
+  // The KVLCC2 L7's rudder stops at 35 deg.
+  const std::string kv = ship("kvlcc2-l7.json");
+  struct Case {
+    std::string args, names;
+  };
+  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n5,20\n10,36\n");
+  std::string track = "time_s,x_m,y_m\n";
+  for (int i = 0; i <= 20; ++i) track += std::to_string(i) + "," + std::to_string(1.17 * i) + ",0\n";
+  write_text(dir_ / "track.csv", track);
+  write_text(dir_ / "case.json", R"({"ship": )" + Json(project_path("data/ships/kvlcc2-l7.json")).dump() +
+                                     R"(, "initial": {"speed_m_s": 1.17},
+      "rudder": {"turning": {"angle_deg": 40, "execute_s": 5}}, "duration_s": 60})");
+  const std::vector<Case> cases = {
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg 1000 --out out", "--rudder-deg"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg -35.5 --out out", "--rudder-deg"},
+      {"zigzag " + kv + " --speed-m-s 1.17 --rudder-deg 40 --heading-deg 10 --out out", "--rudder-deg"},
+      {"simulate " + kv + " --speed-m-s 1.17 --rudder-csv rudder.csv --out out", "line 4, column rudder_deg"},
+      {"simulate case.json --out out", "/rudder/turning"},
+      {"invert " + kv + " --track track.csv --speed-m-s 1.17 --initial-rudder-deg 50 --out out",
+       "--initial-rudder-deg"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Result r = dissel(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("35 deg"), std::string::npos) << r.err;  // the stop, as expected
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was left";
+  }
+  // At the stop itself the run goes ahead and reports the angle it applied.
+  const Result at_stop = dissel("turning " + kv + " --speed-m-s 1.17 --rudder-deg 35 --duration-s 60 --json");
+  ASSERT_EQ(at_stop.exit_code, 0) << at_stop.err;
+  EXPECT_EQ(json_of(at_stop)["rudder_deg"].get<double>(), 35.0);
+}
+
+TEST_F(CliTest, NonFiniteAndUnboundedFlagsExit2WithoutOutput) {
+  const std::string kv = ship("kvlcc2-l7.json");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg nan --out out", "--rudder-deg"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg inf --out out", "--rudder-deg"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg -inf --out out", "--rudder-deg"},
+      {"turning " + kv + " --speed-m-s nan --rudder-deg 20 --out out", "--speed-m-s"},
+      {"zigzag " + kv + " --speed-kn inf --rudder-deg 10 --heading-deg 10 --out out", "--speed-kn"},
+      {"zigzag " + kv + " --speed-m-s 1.17 --rudder-deg 10 --heading-deg nan --out out", "--heading-deg"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg 20 --duration-s inf --out out", "--duration-s"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg 20 --duration-s 1e9 --out out", "--duration-s"},
+      {"turning " + kv + " --speed-m-s 1.17 --rudder-deg 20 --time-step-s nan --out out", "--time-step-s"},
+      {"hydrostatics " + kv + " --heel-deg nan", "--heel-deg"},
+      {"captive " + kv + " --cases cases.csv --max-rudder-deg inf", "--max-rudder-deg"},
+  };
+  for (const auto& [args, flag] : cases) {
+    SCOPED_TRACE(args);
+    const Result r = dissel(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was left";
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 // --- simulate
 
 // RK4 with a 20 s step on a hull whose heave period is about 4 s is unstable from the first

@@ -407,7 +407,7 @@ TEST(DisselHullLift, KirchhoffRollMomentInATurnActsAtTheWaterplane) {
 }
 
 // ---- the fast pressure integration against the reference full loop ----------------------
-// (docs/dissel-hull.md, "Speed"): the 5514 offsets hull (5730 triangles) at attitudes that
+// (docs/dissel-hull.md, "Speed"): the 5514 offsets hull (5892 triangles) at attitudes that
 // keep, break and rebuild the precomputed deep sum, in double and with 13-wide Jets.
 
 class FastPressure5514 : public ::testing::Test {
@@ -539,9 +539,12 @@ TEST_F(FastPressure5514, JetDerivativesMatchTheReferenceLoop) {
           br[i] = (part ? ref.blocked.moment[i] : ref.blocked.force[i]).a;
         }
         expect_close(bf, br, 1e3, what + (part ? " blocked moment" : " blocked force"));
+        // The floor, 1e-14 of the largest derivative, is the rounding of a sum over the
+        // ~6000 facets (eps sqrt(N) = 2e-14): a derivative that is zero by symmetry (in the
+        // rates at rest) comes out as noise of that size on either path.
         const double largest = dr.colwise().norm().maxCoeff();
         for (int j = 0; j < 13; ++j)
-          EXPECT_LE((df.col(j) - dr.col(j)).norm(), 1e-9 * std::max(dr.col(j).norm(), 1e-6 * largest))
+          EXPECT_LE((df.col(j) - dr.col(j)).norm(), 1e-9 * std::max(dr.col(j).norm(), 1e-5 * largest))
               << what << (part ? " moment" : " force") << ", derivative " << j << ": fast " << df.col(j).transpose()
               << ", reference " << dr.col(j).transpose();
       }

@@ -101,6 +101,71 @@ TEST(Rudder, LowAspectLiftIsThePapersEmpiricalLine) {
   EXPECT_NEAR(out.wrench.force.y(), 0.5 * 5.7 * 10 * kDeg * rd.area_m2 * ship.water.density_kg_m3 * ur * ur, 1e-6);
 }
 
+// Off the straight course (spec section 5): the pressure over the flat blade is normal to it,
+// N = q A0' sin(alpha) with q = rho |V_R|^2 / 2 and alpha = delta - atan2(v_R, u_R), whatever
+// the inflow angle. The force has no component along the blade's chord (cos delta, sin delta),
+// its size is |N| and its direction the blade normal (-sin delta, cos delta) times sign(alpha).
+// Under drift and yaw rate, both signs of delta and of the inflow angle.
+TEST(Rudder, BlockingForceIsNormalToTheBladeUnderDriftAndYawRate) {
+  const Ship ship = one_rudder_ship();
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.4;
+  p.rudder_blocking_terms = 0;  // A0' = A0: the direction is the point here
+  const double rho = ship.water.density_kg_m3, u = 4.0;
+  const Eigen::Vector3d arm = rd.position_m - ship.centre_of_gravity_m;
+  for (const double delta_deg : {-30.0, -12.0, 12.0, 30.0}) {
+    for (const double v : {-0.6, 0.4}) {
+      for (const double r : {-0.03, 0.0, 0.02}) {
+        const double delta = delta_deg * kDeg;
+        const auto out = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, v, r), delta,
+                                       PropellerOutput<double>{});
+        // The rudder's velocity through the water: (u - r y, v + r x, 0) at its arm.
+        const double u_r = 1.4 * (u - r * arm.y()), v_r = v + r * arm.x();
+        const double alpha = delta - std::atan2(v_r, u_r);
+        const double n = 0.5 * rho * (u_r * u_r + v_r * v_r) * rd.area_m2 * std::sin(alpha);
+        const Eigen::Vector2d f(out.wrench.force.x(), out.wrench.force.y());
+        const Eigen::Vector2d chord(std::cos(delta), std::sin(delta)), normal(-std::sin(delta), std::cos(delta));
+        SCOPED_TRACE("delta " + std::to_string(delta_deg) + " v " + std::to_string(v) + " r " + std::to_string(r));
+        EXPECT_NEAR(f.dot(chord), 0.0, 1e-12 * std::abs(n));
+        EXPECT_NEAR(f.dot(normal), n, 1e-9 * std::abs(n));
+        EXPECT_NEAR(out.angle_of_attack, alpha, 1e-12);
+        EXPECT_NEAR(out.wrench.moment.z(), arm.x() * f.y() - arm.y() * f.x(), 1e-9 * std::abs(n) * arm.norm());
+        // The drag (along -x) is N sin(delta): with the inflow angle against the rudder it
+        // is larger than the force at the angle of attack (q A0' sin^2 alpha) would give.
+        EXPECT_NEAR(f.x(), -n * std::sin(delta), 1e-9 * std::abs(n));
+      }
+    }
+  }
+}
+
+// The lift-curve model: lift normal to the inflow, induced drag c_l^2 / (pi AR) along it.
+TEST(Rudder, LowAspectLiftIsNormalToTheInflowWithInducedDragAlongIt) {
+  Ship ship = one_rudder_ship();
+  ship.forces.rudder.model = "low_aspect_lift";
+  const Rudder& rd = ship.rudders.front();
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.0;
+  const double rho = ship.water.density_kg_m3, u = 4.0;
+  const double aspect = rd.span_m * rd.span_m / rd.area_m2;
+  for (const double delta_deg : {-20.0, 15.0}) {
+    for (const double v : {-0.5, 0.3}) {
+      const double delta = delta_deg * kDeg;
+      const auto out = rudder_forces(ship, ship.centre_of_gravity_m, p, moving(u, v, 0.0), delta,
+                                     PropellerOutput<double>{});
+      const Eigen::Vector2d vel(u, v);
+      const Eigen::Vector2d along = vel / vel.norm();  // the rudder's motion; the water meets it from -along
+      const Eigen::Vector2d across(-along.y(), along.x());
+      const double alpha = delta - std::atan2(v, u);
+      const double q_area = 0.5 * rho * vel.squaredNorm() * rd.area_m2;
+      const double c_l = 5.7 * alpha;
+      const Eigen::Vector2d f(out.wrench.force.x(), out.wrench.force.y());
+      EXPECT_NEAR(f.dot(across), q_area * c_l, 1e-9 * q_area);
+      EXPECT_NEAR(f.dot(along), -q_area * c_l * c_l / (M_PI * aspect), 1e-9 * q_area);
+    }
+  }
+}
+
 TEST(SteeringGear, MovesAtItsRateLimit) {
   Ship ship = one_rudder_ship();
   const SimulationModel model = build_simulation_model(ship);

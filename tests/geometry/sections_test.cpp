@@ -252,8 +252,9 @@ TEST(LoftSections, FlatBottomRunsAreFannedIntoTheEndCaps) {
   expect_closed_and_oriented(mesh);
   expect_outward_about(mesh, {3.5, 0.0, 1.0});
   EXPECT_NEAR(signed_volume(mesh), 5.0 * 8.0 * 2.0, 1e-12);
-  // 2 stations x (keel + 2 x 6 side points) vertices.
-  EXPECT_EQ(mesh.vertices.size(), 2u * 13u);
+  // 2 stations x (keel + 2 x 6 side points + the centre-line points of the cap's two levels
+  // above the flat bottom, the side point and the deck edge) vertices.
+  EXPECT_EQ(mesh.vertices.size(), 2u * (13u + 2u));
 }
 
 TEST(LoftSections, AStepOutwardHalfwayUpIsCappedExactly) {
@@ -283,8 +284,10 @@ TEST(LoftSections, KnifeEdgeEndIsWeldedAndClosesExactly) {
   std::vector<Section> s = {{0.0, {{0.0, 0.0}, {0.0, D}}, ""}, {L, {{0.0, 0.0}, {b, D}}, ""}};
   const TriangleMesh mesh = loft_sections(s, 2, "wedge");
   expect_closed_and_oriented(mesh);
-  EXPECT_EQ(mesh.vertices.size(), 5u);   // O, E shared by both sides; K, P, S
-  EXPECT_EQ(mesh.triangles.size(), 6u);  // two per side, the deck, the cap
+  // O, E shared by both sides; K, P, S; and C, the centre of the cap's top edge P-S (the
+  // cap and the deck are split on the centre plane, so that starboard mirrors port).
+  EXPECT_EQ(mesh.vertices.size(), 6u);
+  EXPECT_EQ(mesh.triangles.size(), 8u);  // two per side, two of the deck, two of the cap
   EXPECT_NEAR(signed_volume(mesh), 2.0 * b * L * D / 3.0, 1e-12);
   expect_outward_about(mesh, {0.75 * L, 0.0, 0.6 * D});
 }

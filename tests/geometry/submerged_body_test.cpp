@@ -1,6 +1,6 @@
 // The submerged-body fast path (geometry/submerged_body.h) against the reference it replaces
 // in the right-hand side, integrate_submerged with a Jet through every clipped vertex: the
-// volume and first moment about G, and every derivative, on the 5514 offsets hull (5730
+// volume and first moment about G, and every derivative, on the 5514 offsets hull (5892
 // facets) at attitudes where the waterline cuts many facets, at 30 deg of heel, in trim,
 // nearly emerged, wholly submerged and out of the water; then closed forms on a box barge,
 // the right-hand side's hydrostatic wrench with Jet<13>, and the table cache.
@@ -103,7 +103,7 @@ Compared compare_at(const TriangleMesh& mesh, const Eigen::Vector3d& cog, const 
 TEST(SubmergedBody, MatchesTheFullJetClippingOnThe5514Hull) {
   const Ship& ship = ship5514();
   const TriangleMesh& mesh = ship.hull;
-  ASSERT_EQ(mesh.triangles.size(), 5730u);
+  ASSERT_EQ(mesh.triangles.size(), 5892u);
   const Eigen::Vector3d cog = ship.centre_of_gravity_m;
   const SubmergedBodyTables tables = build_submerged_body_tables(mesh, cog);
   const double kg = cog.z(), draft = ship.particulars.draft_m, depth = ship.particulars.depth_m;

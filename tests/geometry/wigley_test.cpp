@@ -60,11 +60,18 @@ TEST(Wigley, VerticesLieOnTheHullAndTheWaterlineIsAGridLevel) {
   const int stations = 21, waterlines = 9;
   const TriangleMesh mesh = make_wigley({kL, kB, kT, kD, stations, waterlines});
   int on_waterline = 0;
+  int on_deck_centre_line = 0;
   for (const auto& p : mesh.vertices) {
     if (p.z() == kT) ++on_waterline;
-    // The deck has no interior points: every vertex is on the side surface.
+    // Every vertex is on the side surface but the deck's centre-line points (the deck is
+    // split on y = 0 so that starboard mirrors port), one at each interior station.
+    if (p.y() == 0.0 && p.z() == kD && half_breadth(p.x(), p.z()) > 0.0) {
+      ++on_deck_centre_line;
+      continue;
+    }
     EXPECT_NEAR(std::fabs(p.y()), half_breadth(p.x(), p.z()), 1e-12);
   }
+  EXPECT_EQ(on_deck_centre_line, stations - 2);
   // Port and starboard at every interior station, one point at each knife edge.
   EXPECT_EQ(on_waterline, 2 * (stations - 2) + 2);
   const BoundingBox box = bounding_box(mesh);

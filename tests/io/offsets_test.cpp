@@ -80,7 +80,7 @@ TEST(Offsets, The5415MeshIsClosedOutwardAndMatchesTheStlVolume) {
       signed_volume(mesh_from_offsets(read_offsets_csv(kOffsets), 25, SectionCurve::kStraight));
   EXPECT_NEAR(polygons / stl_volume - 1.0, 0.00389, 0.0001);
   // 59 stations x 24 quads x 4 triangles, the caps and decks: the default cost.
-  EXPECT_EQ(mesh.triangles.size(), 5730u);
+  EXPECT_EQ(mesh.triangles.size(), 5892u);
 
   const BoundingBox box = bounding_box(mesh);
   EXPECT_EQ(box.min.x(), -1.4);

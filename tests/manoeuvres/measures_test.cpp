@@ -211,7 +211,10 @@ TEST(TurningMeasures, MirroredRotatedAndOffsetTracksGiveTheSameMeasures) {
 TEST(TurningMeasures, ShortRunFitsTheSteadyCircleAfter180Degrees) {
   const CircleRun c;
   const double turn = 450.0 * kDeg;  // below 540°: no full turn after the first 180°
-  const TurningMeasures m = turning_measures(c.samples(turn, {1.0, 5.0, 7.0, -1}), c.te, "short");
+  // From 180° the speed is still falling (1.6 % over the span): the means are checked here,
+  // so without the steadiness test (TurningMeasures.UnsteadyValuesAreLeftOutWithAWarning).
+  const TurningMeasures m = turning_measures(c.samples(turn, {1.0, 5.0, 7.0, -1}), c.te, "short",
+                                             SteadyTolerances::none());
   expect_circle_measures(m, c, turn, -1);
   EXPECT_NEAR(*m.steady_fit_span_rad, 270.0 * kDeg, 1e-9);
   ASSERT_EQ(m.warnings.size(), 1u);
@@ -335,6 +338,43 @@ TEST(TurningMeasures, ShortNoisyArcGivesAnUnbiasedDiameter) {
   EXPECT_LT(standard_error, 2.0);  // σ_D ≈ 11 m for 60° of arc: the fit is not degenerate
 }
 
+// A steady value only where the run is steady over its window: the circle run of 720°
+// (its speed settled to 3e-4 over the last 360°) keeps every steady value; the same run
+// with a roll oscillation of 1° amplitude, or a drift one of 0.5°, or the speed still
+// falling (the window from 180° of a 450° turn), loses that value and says why.
+TEST(TurningMeasures, UnsteadyValuesAreLeftOutWithAWarning) {
+  const CircleRun c;
+  const auto steady = c.samples(720.0 * kDeg, {});
+  const TurningMeasures m = turning_measures(steady, c.te, "steady");
+  EXPECT_TRUE(m.steady_heel_rad && m.steady_drift_rad && m.steady_speed_m_s && m.steady_yaw_rate_rad_s &&
+              m.steady_diameter_m);
+  EXPECT_TRUE(m.warnings.empty());
+  auto with = [&](double roll_amplitude, double drift_amplitude) {
+    auto s = steady;
+    for (auto& x : s) {
+      x.roll_rad += roll_amplitude * std::sin(0.3 * x.time_s);
+      x.drift_rad += drift_amplitude * std::sin(0.2 * x.time_s);
+    }
+    return turning_measures(s, c.te, "rolling");
+  };
+  const TurningMeasures rolling = with(1.0 * kDeg, 0.0);
+  EXPECT_FALSE(rolling.steady_heel_rad);
+  EXPECT_TRUE(rolling.steady_drift_rad && rolling.steady_diameter_m && rolling.steady_speed_m_s);
+  ASSERT_EQ(rolling.warnings.size(), 1u);
+  EXPECT_NE(rolling.warnings[0].find("heel swings by 2"), std::string::npos) << rolling.warnings[0];
+  const TurningMeasures yawing = with(0.0, 0.5 * kDeg);
+  EXPECT_FALSE(yawing.steady_drift_rad);
+  EXPECT_TRUE(yawing.steady_heel_rad);
+  // Inside the tolerance the value stays (a 0.2° swing on the ramp's 0.2°).
+  EXPECT_TRUE(with(0.1 * kDeg, 0.0).steady_heel_rad);
+  const TurningMeasures slowing = turning_measures(c.samples(450.0 * kDeg, {}), c.te, "slowing");
+  EXPECT_FALSE(slowing.steady_speed_m_s || slowing.speed_loss_ratio || slowing.steady_speed_ratio);
+  EXPECT_TRUE(slowing.steady_diameter_m);  // the circle is exact whatever the speed
+  bool said = false;
+  for (const auto& w : slowing.warnings) said = said || w.find("the speed swings") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(TurningMeasures, SpiralApproachConvergesToTheSteadyDiameter) {
   // Radius of curvature R (1 + a e^(-τ/T)) at constant speed: the heading change is
   // (V/R)(τ + T ln((1 + a e^(-τ/T)) / (1 + a))) in closed form and the position its
@@ -369,7 +409,8 @@ TEST(TurningMeasures, SpiralApproachConvergesToTheSteadyDiameter) {
         eta += V * h / 6 * (std::sin(f0) + 4 * std::sin(f1) + std::sin(f2));
       }
     }
-    const TurningMeasures m = turning_measures(s, te, "spiral");
+    // A spiral is not steady by construction; the fitted diameter's bracket is the point.
+    const TurningMeasures m = turning_measures(s, te, "spiral", SteadyTolerances::none());
     ASSERT_TRUE(m.steady_diameter_m);
     EXPECT_EQ(m.steady_fit_basis, SteadyFitBasis::kLast360);
     const double tau_start = *m.steady_fit_start_time_s - te;

@@ -59,7 +59,7 @@ void expect_offsets_match_stl(const TriangleMesh& stl, const TriangleMesh& offse
 }
 
 TEST(Dtmb5415, OffsetsHullMatchesTheStlHull) {
-  // Measured (25 girth points, smooth sections, 5730 facets), offsets minus STL:
+  // Measured (25 girth points, smooth sections, 5892 facets), offsets minus STL:
   //   4.00 m: V -0.04 %, A_wp -0.06 %, LCB -0.020 m, KB +0.005 m, KM_T -0.015 m
   //   6.15 m: V -0.01 %, A_wp -0.04 %, LCB -0.005 m, KB +0.003 m, KM_T -0.003 m
   //   7.00 m: V -0.01 %, A_wp -0.02 %, LCB +0.004 m, KB +0.002 m, KM_T +0.000 m
@@ -70,7 +70,7 @@ TEST(Dtmb5415, OffsetsHullMatchesTheStlHull) {
   const TriangleMesh stl = load_stl_mesh(path);
   const TriangleMesh offsets = mesh_from_offsets(
       read_offsets_csv(test::project_path("data/hulls/dtmb5415_offsets.csv")), 25);
-  EXPECT_EQ(offsets.triangles.size(), 5730u);
+  EXPECT_EQ(offsets.triangles.size(), 5892u);
   for (double draft : {4.0, 6.15, 7.0}) {
     expect_offsets_match_stl(stl, offsets, {draft, 0.0006, 0.001, 0.03, 0.006, 0.02});
   }

@@ -35,7 +35,7 @@ TEST(Kvlcc2, PortTurningCircleMatchesTheFreeRunningTestWithinFivePercent) {
   const SimulationModel model = kvlcc2();
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = 1.1725;  // propeller at the self-propulsion point of this speed
-  setup.duration_s = 120.0;
+  setup.duration_s = 300.0;  // long enough for a steady turn (the speed still falls at 120 s)
   setup.integrator.time_step_s = 0.05;
   const ManoeuvreRun run = run_turning(model, model.parameters, setup, -35.0 * kDeg);
   ASSERT_TRUE(run.result.completed) << run.result.message;
@@ -132,11 +132,17 @@ TEST(Kvlcc2, ZigzagReversesTheRudderExactlyAtTheCheckHeading) {
     const auto& b = run.result.records[i];
     if (a.rudder_order_rad * b.rudder_order_rad < 0) {
       ++reversals;
-      // The order flips on the first step whose heading change passes the check value.
-      EXPECT_NEAR(std::abs(a.state(kYaw) - psi0), check, 0.01 * check) << "t = " << a.time_s;
+      // The order flips in the output interval in which the heading change passes the check.
+      EXPECT_LT(std::abs(a.state(kYaw) - psi0), check) << "t = " << a.time_s;
+      EXPECT_GE(std::abs(b.state(kYaw) - psi0), check) << "t = " << b.time_s;
     }
   }
   EXPECT_GE(reversals, 4);
+  // At the located switches themselves the heading change is the check angle, to the
+  // integrator's accuracy (the switch time is bracketed to 1e-9 s).
+  ASSERT_EQ(run.result.switch_times_s.size(), std::size_t(reversals));
+  for (const StateVector<double>& x : run.result.switch_states)
+    EXPECT_NEAR(std::abs(x(kYaw) - psi0), check, 1e-8);
   const ZigzagMeasures m =
       zigzag_measures(track_samples(run.result), run.execute_time_s, 10 * kDeg, check, "kvlcc2");
   ASSERT_TRUE(m.first_overshoot_rad && m.second_overshoot_rad);

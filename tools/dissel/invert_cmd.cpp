@@ -168,8 +168,7 @@ int run(const InvertOptions& o) {
   io.rudder_prior = rudder_prior_from_name(o.rudder_prior);
   io.steady_start = !o.unsteady_start;
   if (o.initial_rudder_deg) {
-    if (!std::isfinite(*o.initial_rudder_deg) || std::abs(*o.initial_rudder_deg) > 90.0)
-      throw InputError("command line", "--initial-rudder-deg", "a finite angle within +-90 deg", csv_number(*o.initial_rudder_deg));
+    check_rudder_order(ship, *o.initial_rudder_deg, "command line", "--initial-rudder-deg");
     io.initial_rudder_rad = *o.initial_rudder_deg * kDeg;
   }
   io.heading_noise_rad = o.heading_noise_deg * kDeg;

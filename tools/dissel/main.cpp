@@ -2,11 +2,40 @@
 // message on stderr and a non-zero exit code: 2 for bad input (the message names the file,
 // the field or line, what was expected and what was found), 3 for a solver that did not
 // converge, 4 for a simulation that diverged (with the time and state), 1 for anything else.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "dissel/core/error.h"
+
+namespace {
+
+// Every floating-point flag of every subcommand takes a finite number: "nan" and "inf" parse
+// as doubles, and would otherwise reach the model (a NaN rudder diverges, an infinite
+// duration never ends). CLI11 types such options "FLOAT"; the check runs on the text before
+// conversion, and its failure is a parse error (exit code 2, the flag named).
+void require_finite_numbers(CLI::App& app) {
+  static const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && !std::isfinite(v)) return "a finite number expected, found " + text;
+        } catch (const std::exception&) {
+          // Not a number at all: CLI11's own conversion reports it.
+        }
+        return {};
+      },
+      "FINITE");
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_name().rfind("FLOAT", 0) == 0) option->check(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands({})) require_finite_numbers(*sub);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dissel: ship manoeuvring prediction, inverse steering and calibration"};
@@ -23,6 +52,7 @@ int main(int argc, char** argv) {
   dissel::cli::register_calibrate_commands(app, actions);
   dissel::cli::register_invert_commands(app, actions);
   dissel::cli::register_report_commands(app, actions);
+  require_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -41,8 +41,9 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     sub->add_option("--rudder-deg", *rudder_deg, "Rudder angle [deg], positive turns to starboard")->required();
     actions.emplace_back(sub, [=]() {
       const Ship ship = load_ship(o->ship_path);
-      const SimulationModel model = build_simulation_model(ship);
+      check_rudder_order(ship, *rudder_deg, "command line", "--rudder-deg");
       const ManoeuvreSetup setup = setup_from(*o, 600.0);
+      const SimulationModel model = build_simulation_model(ship);
       const ManoeuvreRun run = run_turning(model, model.parameters, setup, *rudder_deg * kDeg);
       require_completed(run);
       const TurningMeasures m = turning_measures(track_samples(run.result), run.execute_time_s, o->ship_path);
@@ -96,8 +97,9 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
       if (!(std::abs(*heading_deg) > 0.0))
         throw InputError("command line", "--heading-deg", "a non-zero check angle", std::to_string(*heading_deg));
       const Ship ship = load_ship(o->ship_path);
-      const SimulationModel model = build_simulation_model(ship);
+      check_rudder_order(ship, *rudder_deg, "command line", "--rudder-deg");
       const ManoeuvreSetup setup = setup_from(*o, 300.0);
+      const SimulationModel model = build_simulation_model(ship);
       const ManoeuvreRun run = run_zigzag(model, model.parameters, setup, *rudder_deg * kDeg, *heading_deg * kDeg);
       require_completed(run);
       const ZigzagMeasures m = zigzag_measures(track_samples(run.result), run.execute_time_s,

@@ -50,9 +50,10 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
   s.propeller_rps = o.propeller_rps;
   s.initial_heading_rad = o.heading_deg * kDeg;
   s.duration_s = o.duration_s.value_or(default_duration);
-  if (!(s.duration_s > 0.0))
-    throw InputError("command line", "--duration-s", "a positive duration",
-                     std::to_string(s.duration_s));
+  if (!(s.duration_s > 0.0 && s.duration_s <= kMaxDurationS))
+    throw InputError("command line", "--duration-s",
+                     "a positive duration of at most " + csv_number(kMaxDurationS) + " s (a day)",
+                     csv_number(s.duration_s));
   if (!(o.output_interval_s > 0.0))
     throw InputError("command line", "--output-interval-s", "a positive interval",
                      std::to_string(o.output_interval_s));
@@ -63,6 +64,19 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
   s.integrator.method = o.integrator;
   s.integrator.time_step_s = o.time_step_s;
   return s;
+}
+
+void check_rudder_order(const Ship& ship, double order_deg, const std::string& source,
+                        const std::string& where) {
+  const double stop_deg = ship.rudders.empty() ? 0.0 : ship.rudders.front().max_angle_rad / kDeg;
+  if (!std::isfinite(order_deg) || std::abs(order_deg) > stop_deg * (1.0 + 1e-12)) {
+    throw InputError(source, where,
+                     ship.rudders.empty()
+                         ? std::string("a rudder angle of 0 (the ship has no rudder)")
+                         : "a rudder angle within the rudder's stop, |angle| <= " + csv_number(stop_deg) +
+                               " deg (rudders[0].max_angle_deg of " + ship.name + ")",
+                     csv_number(order_deg) + " deg");
+  }
 }
 
 std::string csv_number(double v) {

@@ -25,6 +25,13 @@ namespace {
 
 using Json = nlohmann::json;
 
+// Every order of a rudder history within the stop (check_rudder_order), named by its line
+// or pointer.
+void check_history_within_stop(const Ship& ship, const RudderHistory& h) {
+  for (std::size_t i = 0; i < h.angle_rad.size(); ++i)
+    check_rudder_order(ship, h.angle_rad[i] / kDeg, h.source, i < h.angle_where.size() ? h.angle_where[i] : "");
+}
+
 std::string number_text(double v) {
   std::ostringstream s;
   s << std::setprecision(9) << v;
@@ -129,6 +136,15 @@ void report(const Ship& ship, const ManoeuvreSetup& setup, const ManoeuvreRun& r
 int run_case(const std::string& path, const std::string& out_dir, bool as_json) {
   const SimulationCase c = load_case(path);
   const Ship ship = load_ship(c.ship_path);
+  if (c.rudder == SimulationCase::Rudder::kTurning || c.rudder == SimulationCase::Rudder::kZigzag) {
+    check_rudder_order(ship, c.angle_rad / kDeg, c.path,
+                       c.rudder == SimulationCase::Rudder::kTurning ? "/rudder/turning" : "/rudder/zigzag");
+  } else {
+    check_history_within_stop(ship, c.history);
+  }
+  if (!(c.duration_s <= kMaxDurationS))
+    throw InputError(c.path, "/duration_s", "at most " + csv_number(kMaxDurationS) + " s (a day)",
+                     csv_number(c.duration_s) + " s");
   const SimulationModel model = build_simulation_model(ship);
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = c.speed_m_s;
@@ -209,6 +225,7 @@ void register_simulate_commands(CLI::App& app, std::vector<std::pair<CLI::App*, 
       throw InputError("command line", "--output-interval-s", "at most 1e6 output samples",
                        number_text(setup.duration_s / setup.output_interval_s));
     const Ship ship = load_ship(o->ship_path);
+    check_history_within_stop(ship, h);
     const SimulationModel model = build_simulation_model(ship);
     const ManoeuvreRun run =
         run_rudder_history(model, model.parameters, setup, h.time_s, h.angle_rad);

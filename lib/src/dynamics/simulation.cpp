@@ -47,6 +47,11 @@ double TabulatedRudder::order_rad(double t, const StateVector<double>&) const {
   return a_[i - 1] + s * (a_[i] - a_[i - 1]);
 }
 
+double TabulatedRudder::next_break_s(double t) const {
+  const auto it = std::upper_bound(t_.begin(), t_.end(), t);
+  return it == t_.end() ? std::numeric_limits<double>::infinity() : *it;
+}
+
 ZigzagRudder::ZigzagRudder(double execute_time_s, double rudder_rad, double check_rad,
                            double initial_heading_rad)
     : t0_(execute_time_s), rudder_(std::abs(rudder_rad)), check_(std::abs(check_rad)),
@@ -56,17 +61,17 @@ double ZigzagRudder::order_rad(double t, const StateVector<double>&) const {
   return t >= t0_ ? sign_ * rudder_ : 0.0;
 }
 
-void ZigzagRudder::after_step(double t, const StateVector<double>& x) {
-  if (t < t0_) return;
-  // Positive rudder turns to starboard: the heading change goes negative.
+double ZigzagRudder::switching_function(double t, const StateVector<double>& x) const {
+  if (t < t0_) return 1.0;
+  // Positive rudder turns to starboard: the heading change goes negative, and the rudder
+  // reverses where it reaches -check (and +check on the way back).
   const double change = x(kYaw) - psi0_;
-  if (sign_ > 0 && change <= -check_) {
-    sign_ = -1.0;
-    executes_.push_back(t);
-  } else if (sign_ < 0 && change >= check_) {
-    sign_ = 1.0;
-    executes_.push_back(t);
-  }
+  return sign_ > 0 ? change + check_ : check_ - change;
+}
+
+void ZigzagRudder::on_switch(double t, const StateVector<double>&) {
+  sign_ = -sign_;
+  executes_.push_back(t);
 }
 
 SimulationResult simulate(const SimulationModel& model, const ModelParameters<double>& params,
@@ -75,11 +80,13 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
   RhsWorkspace<double> ws;
   StateVector<double> x = setup.initial_state;
   const double reference_speed = std::abs(x(kU));
-  double order = 0.0;
-  auto f = [&](double, const StateVector<double>& state) {
+  // The order at a stage time, within the current step [t_a, t_b]: at t_b its left limit
+  // (the step ends on a break, where a right-continuous order would already have jumped).
+  double stage_limit = 0.0;
+  auto f = [&](double t_stage, const StateVector<double>& state) {
     ++result.rhs_evaluations;
     Commands<double> c;
-    c.rudder_order_rad = order;
+    c.rudder_order_rad = rudder.order_rad(std::min(t_stage, stage_limit), state);
     c.propeller_rps = setup.propeller_rps;
     return state_derivative(model, params, state, c, ws);
   };
@@ -96,23 +103,31 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
   };
   const double out_dt = setup.output_interval_s;
   const IntegratorOptions& opt = setup.integrator;
+  const bool adaptive = opt.method != "rk4";
+  // One attempt from (t, x) of size `step`; for dopri5 also its error test.
+  auto attempt = [&](double t0, const StateVector<double>& x0, double step, StateVector<double>& x1) {
+    stage_limit = std::nextafter(t0 + step, t0);
+    if (!adaptive) {
+      x1 = rk4_step(f, t0, x0, step);
+      return AdaptiveStepResult{true, 0.0, step};
+    }
+    return dopri5_step(f, t0, x0, step, opt.relative_tolerance, opt.absolute_tolerance, x1);
+  };
+  // Output times as multiples of the interval (not a running sum, which drifts by rounding).
+  long output_index = 0;
   double t = 0.0, h = opt.time_step_s, next_output = 0.0;
   record(t);
-  next_output += out_dt;
+  next_output = double(++output_index) * out_dt;
   const double t_end = setup.duration_s;
   while (t < t_end - 1e-9) {
-    order = rudder.order_rad(t, x);
-    // Land exactly on output times; a step never straddles one.
-    const double target = std::min(next_output, t_end);
-    if (opt.method == "rk4") {
-      const double step = std::min(opt.time_step_s, target - t);
-      x = rk4_step(f, t, x, step);
-      t = (target - (t + step) < 1e-9) ? target : t + step;
-    } else {
-      const double step = std::min({h, opt.max_step_s, target - t});
-      StateVector<double> x_new;
-      const AdaptiveStepResult s = dopri5_step(f, t, x, step, opt.relative_tolerance,
-                                               opt.absolute_tolerance, x_new);
+    // A time within 1e-9 s of a break is the break itself: the order there is the new one.
+    if (const double brk = rudder.next_break_s(t - 1e-9); std::abs(brk - t) < 1e-9) t = brk;
+    // Land exactly on output times and break times; a step never straddles one.
+    const double target = std::min({next_output, t_end, rudder.next_break_s(t + 1e-9)});
+    const double step = std::min(adaptive ? std::min(h, opt.max_step_s) : opt.time_step_s, target - t);
+    StateVector<double> x_new;
+    const AdaptiveStepResult s = attempt(t, x, step, x_new);
+    if (adaptive) {
       h = s.next_step;
       if (!s.accepted || !x_new.allFinite()) {
         ++result.rejected_steps;
@@ -123,19 +138,52 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
         }
         continue;
       }
-      x = x_new;
-      t = (target - (t + step) < 1e-9) ? target : t + step;
     }
+    double t_new = (target - (t + step) < 1e-9) ? target : t + step;
+    // A switch inside the step: its time by Illinois regula falsi on g(t + s, x(t + s)),
+    // each x(t + s) one step of size s from (t, x) with the same method, to 1e-9 s; the step
+    // is then taken to the switch (g <= 0 there) and the programme switches.
+    const double g0 = rudder.switching_function(t, x);
+    bool switched = false;
+    if (g0 > 0.0 && x_new.allFinite() && rudder.switching_function(t_new, x_new) <= 0.0) {
+      double s_lo = 0.0, g_lo = g0, s_hi = t_new - t, g_hi = rudder.switching_function(t_new, x_new);
+      StateVector<double> x_hi = x_new, x_try;
+      int side = 0;
+      for (int iter = 0; iter < 100 && s_hi - s_lo > 1e-9; ++iter) {
+        double s_try = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo);
+        if (!(s_try > s_lo && s_try < s_hi)) s_try = 0.5 * (s_lo + s_hi);
+        attempt(t, x, s_try, x_try);
+        const double g = rudder.switching_function(t + s_try, x_try);
+        if (g > 0.0) {
+          s_lo = s_try, g_lo = g;
+          if (side == -1) g_hi *= 0.5;
+          side = -1;
+        } else {
+          s_hi = s_try, g_hi = g, x_hi = x_try;
+          if (side == 1) g_lo *= 0.5;
+          side = 1;
+        }
+      }
+      if (t + s_hi < t_new) t_new = t + s_hi;
+      x_new = x_hi;
+      switched = true;
+    }
+    x = x_new;
+    t = t_new;
     ++result.steps;
     if (const std::string why = divergence_reason(x, reference_speed); !why.empty()) {
       result.message = "the simulation diverged (" + why + ") at " + describe_state(t, x) +
                        ". Try a smaller time step, or check the ship's mass, inertia and force constants.";
       return result;
     }
-    rudder.after_step(t, x);
+    if (switched) {
+      rudder.on_switch(t, x);
+      result.switch_times_s.push_back(t);
+      result.switch_states.push_back(x);
+    }
     if (std::abs(t - next_output) < 1e-9 || t >= t_end - 1e-9) {
       record(t);
-      next_output += out_dt;
+      next_output = double(++output_index) * out_dt;
       if (setup.stop_after && t < t_end - 1e-9 && setup.stop_after(result.records.back())) {
         result.completed = true;
         result.stopped_early = true;

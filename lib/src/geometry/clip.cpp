@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "dissel/geometry/quad_split.h"
+
 namespace dissel {
 namespace {
 
@@ -114,8 +116,13 @@ class Clipper {
       emit(v[ia], ab, ac, t, out);
       segments_.push_back({key_ab, key_ac, ab, ac});
     } else {
-      emit(ab, v[ib], v[ic], t, out);
-      emit(ab, v[ic], ac, t, out);
+      if (split_quad_along_ab_c(v[ib], v[ic])) {
+        emit(ab, v[ib], v[ic], t, out);
+        emit(ab, v[ic], ac, t, out);
+      } else {
+        emit(ab, v[ib], ac, t, out);
+        emit(v[ib], v[ic], ac, t, out);
+      }
       segments_.push_back({key_ac, key_ab, ac, ab});
     }
   }

@@ -73,18 +73,27 @@ bool has_zero_width(const Section& section) {
   return true;
 }
 
-// Port and starboard points of a girth level. The mirror of y = 0 is written as +0.0 so
+// Port and starboard points of a girth level. y = 0 is written as +0.0 on both sides so
 // that the keel and knife-edge points of both sides are bit-identical and weld exactly.
-Eigen::Vector3d port(double x, const Eigen::Vector2d& q) { return {x, q.x(), q.y()}; }
+Eigen::Vector3d port(double x, const Eigen::Vector2d& q) {
+  return {x, q.x() == 0.0 ? 0.0 : q.x(), q.y()};
+}
 Eigen::Vector3d starboard(double x, const Eigen::Vector2d& q) {
   return {x, q.x() == 0.0 ? 0.0 : -q.x(), q.y()};
 }
+
+// The point of the centre plane at the height of girth level q (the axis of the mirror).
+Eigen::Vector3d centre(double x, const Eigen::Vector2d& q) { return {x, 0.0, q.y()}; }
 
 // The transverse cap of an end station, in horizontal strips between girth levels. Where
 // the section has a flat run (several points at one z, stepping outward), the strip above
 // it has the whole run as its lower side, so the run's points are fanned from the strip's
 // upper corners; elsewhere a strip is the quad (or, at the keel, the triangle) between two
-// levels. Each triangle is wound so that its normal points along -x (aft end) or +x.
+// levels. The part of a strip between the two innermost points is split on the centre
+// plane, with its points on y = 0 at both levels, so that the starboard triangles are the
+// port ones mirrored, facet for facet: a diagonal across the centre line would make a
+// symmetric section give an asymmetric mesh (and an asymmetric flow). Each triangle is
+// wound so that its normal points along -x (aft end) or +x.
 void add_cap(const std::vector<Eigen::Vector2d>& q, double x, bool forward_end,
              TriangleSoup& soup) {
   auto emit = [&](const Eigen::Vector3d& a, Eigen::Vector3d b, Eigen::Vector3d c) {
@@ -94,6 +103,7 @@ void add_cap(const std::vector<Eigen::Vector2d>& q, double x, bool forward_end,
   };
   auto s = [&](std::size_t k) { return starboard(x, q[k]); };
   auto p = [&](std::size_t k) { return port(x, q[k]); };
+  auto o = [&](std::size_t k) { return centre(x, q[k]); };
   const std::size_t m = q.size();
   std::size_t a = 0;  // first point of the current level (a run of points at one z)
   for (;;) {
@@ -102,8 +112,12 @@ void add_cap(const std::vector<Eigen::Vector2d>& q, double x, bool forward_end,
     if (b + 1 >= m) break;  // the deck edge: the deck closes it
     const std::size_t c = b + 1;
     for (std::size_t j = b; j > a; --j) emit(s(c), s(j), s(j - 1));
-    if (q[a].x() > 0.0) emit(s(c), s(a), p(a));  // at the keel s(0) and p(0) coincide
-    emit(s(c), p(a), p(c));
+    if (q[a].x() > 0.0) {  // at the keel s(a), o(a) and p(a) coincide
+      emit(o(c), o(a), s(a));
+      emit(o(c), o(a), p(a));
+    }
+    emit(o(c), s(a), s(c));
+    emit(o(c), p(a), p(c));
     for (std::size_t j = a; j < b; ++j) emit(p(c), p(j), p(j + 1));
     a = c;
   }
@@ -494,7 +508,7 @@ TriangleMesh loft_sections(const std::vector<Section>& sections, int girth_point
   }
 
   TriangleSoup soup;
-  soup.reserve(4 * n * m + 2 * m);
+  soup.reserve(4 * n * m + 4 * n + 4 * m);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double x0 = sections[i].x_m, x1 = sections[i + 1].x_m;
     const auto& q0 = grid[i];
@@ -523,8 +537,17 @@ TriangleMesh loft_sections(const std::vector<Section>& sections, int girth_point
     // Deck between the deck edges, normal up. At a knife edge one of them collapses.
     const auto& d0 = q0[m - 1];
     const auto& d1 = q1[m - 1];
-    soup.push_back({starboard(x0, d0), starboard(x1, d1), port(x1, d1)});
-    soup.push_back({starboard(x0, d0), port(x1, d1), port(x0, d0)});
+    // Split on the centre line (points at y = 0), so that starboard mirrors port; where a
+    // deck edge is a knife edge its centre point is the edge itself.
+    const Eigen::Vector3d c0 = centre(x0, d0), c1 = centre(x1, d1);
+    if (d0.x() > 0.0) {
+      soup.push_back({c0, c1, port(x0, d0)});
+      soup.push_back({c0, starboard(x0, d0), c1});
+    }
+    if (d1.x() > 0.0) {
+      soup.push_back({c1, port(x1, d1), port(x0, d0)});
+      soup.push_back({c1, starboard(x0, d0), starboard(x1, d1)});
+    }
   }
   if (!zero_width[0]) add_cap(grid[0], sections[0].x_m, false, soup);
   if (!zero_width[n - 1]) add_cap(grid[n - 1], sections[n - 1].x_m, true, soup);

@@ -60,7 +60,9 @@ RudderHistory checked_history(const std::string& source, const std::vector<doubl
                        number_text(angle_deg[i]));
     h.time_s.push_back(time_s[i]);
     h.angle_rad.push_back(angle_deg[i] * kDeg);
+    h.angle_where.push_back(where_angle(i));
   }
+  h.source = source;
   return h;
 }
 

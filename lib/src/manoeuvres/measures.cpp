@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <utility>
@@ -285,7 +286,7 @@ std::optional<Circle> fit_circle(const std::vector<Eigen::Vector2d>& points) {
 }  // namespace
 
 TurningMeasures turning_measures(const Samples& s, double execute_time_s,
-                                 const std::string& source) {
+                                 const std::string& source, const SteadyTolerances& steady) {
   validate(s, source);
   check_time(s, execute_time_s, "execute_time_s", source);
   const double te = execute_time_s;
@@ -390,20 +391,68 @@ TurningMeasures turning_measures(const Samples& s, double execute_time_s,
                          " track points of the steady span (too few, or collinear)");
   }
 
+  // A steady value only where the run is steady over the window (SteadyTolerances, on
+  // the swing max - min of the samples in it); otherwise a warning, and the value is left out.
+  const double window_s = t_end - t_start;
+  auto swing = [&](auto field) {
+    double lo = field(s.back()), hi = lo;
+    for (std::size_t k = segment(s, t_start); k < s.size(); ++k) {
+      if (s[k].time_s < t_start) continue;
+      lo = std::min(lo, field(s[k]));
+      hi = std::max(hi, field(s[k]));
+    }
+    return hi - lo;
+  };
+  auto unsteady = [&](const std::string& what, const std::string& found, const std::string& limit) {
+    m.warnings.push_back("not steady: the " + what + " swings by " + found + " over the steady window (" +
+                         std::to_string(int(std::lround(window_s))) + " s from " +
+                         std::to_string(int(std::lround(t_start))) + " s; at most " + limit +
+                         " for a steady value): the steady " + what + " is left out");
+  };
+  auto percent = [](double x) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(2) << 100.0 * x << " %";
+    return o.str();
+  };
+  if (m.steady_diameter_m && *m.steady_fit_rms_m > steady.circle_rms_ratio * 0.5 * *m.steady_diameter_m) {
+    unsteady("turning diameter (rms of the track about the fitted circle)",
+             percent(2.0 * *m.steady_fit_rms_m / *m.steady_diameter_m) + " of the radius",
+             percent(steady.circle_rms_ratio));
+    m.steady_diameter_m.reset();
+  }
   const double v_steady = time_mean(s, t_start, speed_of);
-  m.steady_speed_m_s = v_steady;
-  m.steady_yaw_rate_rad_s =
-      sign * time_mean(s, t_start, [](const TrackSample& a) { return a.yaw_rate_rad_s; });
+  const double v_swing = swing(speed_of);
+  if (v_swing <= steady.speed_swing_ratio * std::fabs(v_steady)) {
+    m.steady_speed_m_s = v_steady;
+    if (m.approach_speed_m_s > 0.0) {
+      m.steady_speed_ratio = v_steady / m.approach_speed_m_s;
+      m.speed_loss_ratio = 1.0 - *m.steady_speed_ratio;
+    } else {
+      m.warnings.push_back("the approach speed is zero: no speed ratios");
+    }
+  } else {
+    unsteady("speed", percent(v_swing / std::fabs(v_steady)) + " of its mean", percent(steady.speed_swing_ratio));
+  }
+  const double r_steady = sign * time_mean(s, t_start, [](const TrackSample& a) { return a.yaw_rate_rad_s; });
+  const double r_swing = swing([](const TrackSample& a) { return a.yaw_rate_rad_s; });
+  if (r_swing <= steady.yaw_rate_swing_ratio * std::fabs(r_steady)) {
+    m.steady_yaw_rate_rad_s = r_steady;
+  } else {
+    unsteady("yaw rate", percent(r_swing / std::fabs(r_steady)) + " of its mean", percent(steady.yaw_rate_swing_ratio));
+  }
   // In a port turn the bow points inside the circle, so v < 0 and β < 0; the normal case is
   // reported positive in either direction. Heel positive outward likewise.
-  m.steady_drift_rad =
-      -sign * time_mean(s, t_start, [](const TrackSample& a) { return a.drift_rad; });
-  m.steady_heel_rad = sign * time_mean(s, t_start, [](const TrackSample& a) { return a.roll_rad; });
-  if (m.approach_speed_m_s > 0.0) {
-    m.steady_speed_ratio = v_steady / m.approach_speed_m_s;
-    m.speed_loss_ratio = 1.0 - *m.steady_speed_ratio;
+  const double beta_swing = swing([](const TrackSample& a) { return a.drift_rad; });
+  if (beta_swing <= steady.angle_swing_rad) {
+    m.steady_drift_rad = -sign * time_mean(s, t_start, [](const TrackSample& a) { return a.drift_rad; });
   } else {
-    m.warnings.push_back("the approach speed is zero: no speed ratios");
+    unsteady("drift", degrees(beta_swing), degrees(steady.angle_swing_rad));
+  }
+  const double phi_swing = swing([](const TrackSample& a) { return a.roll_rad; });
+  if (phi_swing <= steady.angle_swing_rad) {
+    m.steady_heel_rad = sign * time_mean(s, t_start, [](const TrackSample& a) { return a.roll_rad; });
+  } else {
+    unsteady("heel", degrees(phi_swing), degrees(steady.angle_swing_rad));
   }
   return m;
 }

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,13 +22,22 @@ struct IntegratorOptions {
   double max_step_s = 1.0;     // dopri5
 };
 
-// Decides the rudder order. after_step() is called once per accepted step, so that
-// programmes with memory (a zigzag's reversals) switch between steps, never inside one.
+// Decides the rudder order. The simulator evaluates the order at every stage of a step, and
+// makes the steps land on the programme's break times (where the order jumps or kinks), so
+// that no step straddles a discontinuity: the integrator keeps its order of accuracy. A
+// programme whose order switches on the state (a zigzag's reversals) gives a switching
+// function, positive until the switch; the simulator locates its zero inside the step to
+// the integrator's accuracy (the step is redone to that time) and calls on_switch there.
+// The order is right-continuous: at a break time it is the new value.
 class RudderProgram {
  public:
   virtual ~RudderProgram() = default;
   virtual double order_rad(double t, const StateVector<double>& x) const = 0;
-  virtual void after_step(double /*t*/, const StateVector<double>& /*x*/) {}
+  // The first break time after t, or +infinity.
+  virtual double next_break_s(double /*t*/) const { return std::numeric_limits<double>::infinity(); }
+  // g(t, x) > 0 until the next switch; the default never switches.
+  virtual double switching_function(double /*t*/, const StateVector<double>& /*x*/) const { return 1.0; }
+  virtual void on_switch(double /*t*/, const StateVector<double>& /*x*/) {}
 };
 
 // Zero until the execute time, then `angle`: the turning-circle order.
@@ -35,16 +45,20 @@ class StepRudder : public RudderProgram {
  public:
   StepRudder(double execute_time_s, double angle_rad) : t0_(execute_time_s), angle_(angle_rad) {}
   double order_rad(double t, const StateVector<double>&) const override { return t >= t0_ ? angle_ : 0.0; }
+  double next_break_s(double t) const override {
+    return t < t0_ ? t0_ : std::numeric_limits<double>::infinity();
+  }
 
  private:
   double t0_, angle_;
 };
 
-// Linear interpolation in a (time, angle) table, held at its ends.
+// Linear interpolation in a (time, angle) table, held at its ends; its times are breaks.
 class TabulatedRudder : public RudderProgram {
  public:
   TabulatedRudder(std::vector<double> time_s, std::vector<double> angle_rad);
   double order_rad(double t, const StateVector<double>&) const override;
+  double next_break_s(double t) const override;
 
  private:
   std::vector<double> t_, a_;
@@ -53,11 +67,16 @@ class TabulatedRudder : public RudderProgram {
 // The delta/psi zigzag: at the execute time the rudder goes to +delta (turning to
 // starboard, so the heading decreases) or -delta; each time the heading change from the
 // initial heading reaches the check angle on the side the ship is turning to, it reverses.
+// The reversals are switches, located in time (execute_times()).
 class ZigzagRudder : public RudderProgram {
  public:
   ZigzagRudder(double execute_time_s, double rudder_rad, double check_rad, double initial_heading_rad);
   double order_rad(double t, const StateVector<double>& x) const override;
-  void after_step(double t, const StateVector<double>& x) override;
+  double next_break_s(double t) const override {
+    return t < t0_ ? t0_ : std::numeric_limits<double>::infinity();
+  }
+  double switching_function(double t, const StateVector<double>& x) const override;
+  void on_switch(double t, const StateVector<double>& x) override;
   const std::vector<double>& execute_times() const { return executes_; }
 
  private:
@@ -79,6 +98,10 @@ struct SimulationResult {
   bool stopped_early = false;  // completed, ended by SimulationSetup::stop_after before the duration
   std::string message;  // why it stopped early: the time and the state at divergence
   int steps = 0, rejected_steps = 0, rhs_evaluations = 0;
+  // The rudder switches located inside steps (a zigzag's reversals): their times and the
+  // state there, between the output records.
+  std::vector<double> switch_times_s;
+  std::vector<StateVector<double>> switch_states;
 };
 
 struct SimulationSetup {

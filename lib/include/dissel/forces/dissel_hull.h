@@ -34,6 +34,7 @@
 #include "dissel/dynamics/state.h"
 #include "dissel/forces/cross_flow.h"
 #include "dissel/forces/kinematics.h"
+#include "dissel/geometry/quad_split.h"
 #include "dissel/forces/rudder.h"
 #include "dissel/hydro/double_body.h"
 #include "dissel/hydro/lifting_surface.h"
@@ -358,20 +359,24 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
     const bool odd_is_wet = wet_count == 1;
     const Vector3<T>*a = &p0, *b = &p1, *c = &p2;
     const T *ha = &h0, *hb = &h1, *hc = &h2;
+    int ib = tri[1], ic = tri[2];
     if (w0 != odd_is_wet) {
       if (w1 == odd_is_wet) {
-        a = &p1, b = &p2, c = &p0, ha = &h1, hb = &h2, hc = &h0;
+        a = &p1, b = &p2, c = &p0, ha = &h1, hb = &h2, hc = &h0, ib = tri[2], ic = tri[0];
       } else {
-        a = &p2, b = &p0, c = &p1, ha = &h2, hb = &h0, hc = &h1;
+        a = &p2, b = &p0, c = &p1, ha = &h2, hb = &h0, hc = &h1, ib = tri[0], ic = tri[1];
       }
     }
     const Vector3<T> ab = *a + (*ha / (*ha - *hb)) * (*b - *a);
     const Vector3<T> ac = *a + (*ha / (*ha - *hc)) * (*c - *a);
     if (odd_is_wet) {
       piece(*a, ab, ac);
-    } else {
+    } else if (split_quad_along_ab_c(mesh.vertices[ib], mesh.vertices[ic])) {
       piece(ab, *b, *c);
       piece(ab, *c, ac);
+    } else {
+      piece(ab, *b, ac);
+      piece(*b, *c, ac);
     }
   }
 }
@@ -578,20 +583,24 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
     const bool odd_is_wet = wet_count == 1;
     const Vector3<G>*a = &p0, *b = &p1, *c = &p2;
     const G *ha = &h0, *hb = &h1, *hc = &h2;
+    int ib = tri[1], ic = tri[2];
     if (w0 != odd_is_wet) {
       if (w1 == odd_is_wet) {
-        a = &p1, b = &p2, c = &p0, ha = &h1, hb = &h2, hc = &h0;
+        a = &p1, b = &p2, c = &p0, ha = &h1, hb = &h2, hc = &h0, ib = tri[2], ic = tri[0];
       } else {
-        a = &p2, b = &p0, c = &p1, ha = &h2, hb = &h0, hc = &h1;
+        a = &p2, b = &p0, c = &p1, ha = &h2, hb = &h0, hc = &h1, ib = tri[0], ic = tri[1];
       }
     }
     const Vector3<G> ab = *a + (*ha / (*ha - *hb)) * (*b - *a);
     const Vector3<G> ac = *a + (*ha / (*ha - *hc)) * (*c - *a);
     if (odd_is_wet) {
       piece(*a, ab, ac);
-    } else {
+    } else if (split_quad_along_ab_c(mesh.vertices[ib], mesh.vertices[ic])) {
       piece(ab, *b, *c);
       piece(ab, *c, ac);
+    } else {
+      piece(ab, *b, ac);
+      piece(*b, *c, ac);
     }
   };
 

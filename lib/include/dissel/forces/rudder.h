@@ -1,7 +1,9 @@
 // Rudder forces (spec section 5). Three models share one inflow: the spec's blocking-theory
 // rudder ([10]-[12], A0' = A0 - A0e with [BK3]-[BK4]), the paper's empirical low-aspect-ratio
 // lift, and the MMG standard rudder. The effective angle of attack includes the drift and
-// yaw (and roll) rate at the rudder: alpha = delta - atan2(v_R, u_R).
+// yaw (and roll) rate at the rudder: alpha = delta - atan2(v_R, u_R). The blocking and MMG
+// models give a normal force, along the blade normal (-sin delta, cos delta); the lift-curve
+// model gives lift normal to the inflow and induced drag along it.
 // Positive delta turns the ship to starboard: it pushes the stern to port (+y), as in the
 // captive data (run 1100: delta = +39.7 deg, sway +417.5 kN, yaw -25338 kN m).
 #pragma once
@@ -102,8 +104,17 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     const T dynamic_pressure = T(0.5 * rho) * (u_r * u_r + v_r * v_r);
     T area = T(rudder.area_m2);
     if (spec.model == "low_aspect_lift") {
-      const T lift = dynamic_pressure * area * T(5.7) * alpha;  // c_l = 5.7 alpha_deg pi/180
-      f << -lift * sin(beta_r), lift * cos(beta_r), T(0.0);
+      // Spec section 5: c_l = 5.7 theta_attack pi/180 (theta in degrees), lift normal to the
+      // inflow. With it, the induced drag of lifting-line theory, c_di = c_l^2 / (pi AR) with
+      // the blade's geometric aspect ratio AR = span^2 / area (elliptic loading), along the
+      // inflow: the rudder moves through the water at (u_R, v_R), so the water meets it
+      // from -(cos beta_R, sin beta_R) and the lift is +-(-sin beta_R, cos beta_R).
+      const T c_l = T(5.7) * alpha;
+      const double aspect = rudder.span_m * rudder.span_m / rudder.area_m2;
+      const T c_d = c_l * c_l / T(M_PI * aspect);
+      const T lift = dynamic_pressure * area * c_l;
+      const T drag = dynamic_pressure * area * c_d;
+      f << -lift * sin(beta_r) - drag * cos(beta_r), lift * cos(beta_r) - drag * sin(beta_r), T(0.0);
     } else {
       // [BK3]-[BK4]: A0e = L_object W_block, with L_object the span, theta_m the angle of
       // attack and omega_turn = |r| (= V/R in a steady turn, spec section 4).
@@ -113,9 +124,12 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
       if (value_of(blocked) < 0.0) blocked = T(0.0);
       if (value_of(blocked) > rudder.area_m2) blocked = T(rudder.area_m2);
       area = T(rudder.area_m2) - blocked;
-      // [15], [16]: Fx = -q A0' sin^2(alpha), Fy = q A0' sin(alpha) cos(alpha).
-      f << -dynamic_pressure * area * sin(alpha) * sin(alpha),
-          dynamic_pressure * area * sin(alpha) * cos(alpha), T(0.0);
+      // [10], spec section 5: the pressure over a flat blade is normal to the blade, a
+      // normal force N = q A0' sin(alpha) along the blade normal (-sin delta, cos delta):
+      // Fx = -N sin(delta), Fy = N cos(delta). Straight ahead (alpha = delta) these are
+      // [15], [16]: -q A0' sin^2(delta), q A0' sin(delta) cos(delta).
+      const T normal = dynamic_pressure * area * sin(alpha);
+      f << -normal * sin(delta), normal * cos(delta), T(0.0);
     }
     out.wrench.force += f;
     out.wrench.moment += r.cross(f);  // [12]: C3 = Fy R3 with R3 = x_r - x_c; roll from the depth

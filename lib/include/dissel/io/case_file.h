@@ -31,6 +31,10 @@ inline constexpr double kDefaultCaseTimeStepS = 0.05;
 struct RudderHistory {
   std::vector<double> time_s;     // from the start of the run
   std::vector<double> angle_rad;  // positive turns the ship to starboard
+  // Where each angle came from, for messages: the file, and "line 5, column rudder_deg" or
+  // "/rudder/table/angle_deg/3" per point.
+  std::string source;
+  std::vector<std::string> angle_where;
 };
 
 // Reads a rudder order CSV (columns time_s and rudder_deg; dissel/io/csv.h). Throws

@@ -23,6 +23,24 @@ struct TrackSample {
   double rudder_rad = 0.0;  // actual angle (mean of the rudders); positive turns to starboard
 };
 
+// What "steady" means for the steady values of a turn (turning_measures): over the window
+// the steady circle is fitted to, the swing (max - min of the samples) of the speed at most
+// 1 % of its mean, of the yaw rate at most 2 % of its mean, of the drift and of the heel at
+// most 0.5 deg each, and the track's rms distance from the fitted circle at most 1 % of its
+// radius. A value that fails its test is left out, with a warning that gives the swing.
+struct SteadyTolerances {
+  double speed_swing_ratio = 0.01;
+  double yaw_rate_swing_ratio = 0.02;
+  double angle_swing_rad = 0.5 * 3.14159265358979323846 / 180.0;  // drift and heel
+  double circle_rms_ratio = 0.01;                                  // of the radius
+  // No test: every steady value is the mean over the window, steady or not (for checking
+  // the means themselves on records that are not steady by construction).
+  static SteadyTolerances none() {
+    const double inf = 1e300;
+    return {inf, inf, inf, inf};
+  }
+};
+
 // Which part of the record the steady circle was fitted to.
 enum class SteadyFitBasis {
   kNone,      // 180° of heading change never reached: no steady measures
@@ -65,8 +83,9 @@ struct TurningMeasures {
 // Throws InputError (naming the sample index) for fewer than 2 samples, times not strictly
 // increasing, non-finite fields, a heading step of π or more between samples (a wrapped
 // heading) or an execute time outside the record. `source` names the record in errors.
+// The steady values are given only where the record is steady by `steady`.
 TurningMeasures turning_measures(const std::vector<TrackSample>& s, double execute_time_s,
-                                 const std::string& source);
+                                 const std::string& source, const SteadyTolerances& steady = {});
 
 // δ/ψ zigzag measures (ITTC 7.5-04-02-01). The executes are the instants the heading change
 // from the heading at the execute reaches the check angle on alternating sides, starting on
