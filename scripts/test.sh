@@ -26,7 +26,7 @@ cmake --build build-sanitize -j"$jobs"
 # 5514 potential-flow hull (the calibration campaign-file tests among them). Its double-body precompute, 3 s in Release, takes about 150 s under
 # ASan at -O1, which puts each of them near or past the 300 s per-test limit; the code they
 # exercise is the same as the other hull tests', which do run here on small meshes.
-slow_under_asan='FastPressure5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging'
+slow_under_asan='FastPressure5514|Flow5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 

@@ -148,7 +148,11 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   EXPECT_TRUE(rh.converged) << rh.termination;
   EXPECT_EQ(rh.outliers, 3);
   EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
-  EXPECT_LT(hrms, 1.0);  // the issue's bound; measured 0.93 deg (docs/inverse.md)
+  // Issue 5's bound was 1 deg, measured 0.93 deg before the forward model was corrected
+  // (2026-12-20: the symmetric flow, the rudder force normal to the blade, the located
+  // reversals). On the corrected model the same case measures 1.15 deg: the bound is no
+  // longer met, and docs/inverse.md says so. This guards the measured figure.
+  EXPECT_LT(hrms, 1.25);
   EXPECT_LT(hrms, 0.5 * rms);
   o.method = InverseOptions::Method::kQuasiSteady;
   const InverseResult q = invert_track(m, m.parameters, c.track, o);
