@@ -182,7 +182,7 @@ TEST_F(CliTest, CaseFileRejectsFlagsItSetsItself) {
 }
 
 // --- every flag and every rudder order checked (a rudder order beyond the stop is refused,
-// not run at the stop; docs/frames.md)
+// not run at the stop; docs/forward-model.md, part 5)
 
 TEST_F(CliTest, RudderOrdersBeyondTheStopAreRefusedOnEveryCommand) {
   // The KVLCC2 L7's rudder stops at 35 deg.
