@@ -460,6 +460,17 @@ TEST_F(ReportBadInput, UnknownRudderPrior) {
                  {"campaign.json", "/inverse/0/rudder_prior", "stepwise"});
 }
 
+// A rudder order beyond the ship's stop (the 5514's 40 deg) is refused, as on every command.
+TEST_F(ReportBadInput, RudderBeyondTheStop) {
+  expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
+                        R"(", "turning": [{"name": "t", "rudder_deg": 45, "speed_kn": 18, "duration_s": 60}]})"),
+                 {"campaign.json", "/turning/0", "rudder_deg", "40 deg", "45 deg"});
+  expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
+                        R"(", "inverse": [{"name": "i", "speed_kn": 18,
+                             "synthetic": {"manoeuvre": "zigzag", "rudder_deg": 50, "check_deg": 10, "duration_s": 30}}]})"),
+                 {"campaign.json", "/inverse/0/synthetic/rudder_deg", "40 deg"});
+}
+
 TEST_F(ReportBadInput, UnknownMeasuredQuantity) {
   expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
                         R"(", "turning": [{"name": "t", "rudder_deg": 35, "speed_kn": 18, "duration_s": 60,

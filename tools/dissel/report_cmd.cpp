@@ -743,6 +743,14 @@ int run_report(const ReportOptions& o) {
     add(ReportManoeuvre::Kind::kZigzag, "imo-zigzag-10-10", "IMO zigzag 10/10", 10, 10, c.imo.zigzag_duration_s);
     add(ReportManoeuvre::Kind::kZigzag, "imo-zigzag-20-20", "IMO zigzag 20/20", 20, 20, c.imo.zigzag_duration_s);
   }
+  // Every rudder order of the campaign within the ship's stop (as on every command: refused,
+  // not run at the stop; docs/forward-model.md, part 5). The IMO runs are at imo.rudder_deg.
+  for (const ReportManoeuvre& m : manoeuvres)
+    check_rudder_order(base_ship, m.rudder_deg, m.source, "rudder_deg (" + m.label + ")");
+  for (const ReportInverse& inv : c.inverse) {
+    if (inv.synthetic) check_rudder_order(base_ship, inv.synthetic_rudder_deg, c.source, inv.pointer + "/synthetic/rudder_deg");
+    if (inv.initial_rudder_deg) check_rudder_order(base_ship, *inv.initial_rudder_deg, c.source, inv.pointer + "/initial_rudder_deg");
+  }
   const int total = (cal ? 1 : 0) + 1 + int(captive.size()) + int(manoeuvres.size()) + int(c.inverse.size()) + 1;
   Staging staging(o.out_dir);  // after the input checks: a bad campaign leaves no folder
   Progress progress(total);
