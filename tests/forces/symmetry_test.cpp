@@ -116,6 +116,38 @@ TEST(MirrorSymmetry, Flow5514AddedMassHasNoSymmetricAntisymmetricCoupling) {
   EXPECT_GT(std::abs(a(1, 5)), 1e-3 * std::sqrt(a(1, 1) * a(5, 5)));
 }
 
+// The mirrored solve (two half systems) gives the whole solve's flow: the same source
+// strengths, potentials, velocities and added mass to rounding, and A's forbidden terms exactly 0.
+TEST(MirrorSymmetry, Flow5514HalfSystemsGiveTheWholeSolve) {
+  const Ship ship = load_ship(test::project_path("data/ships/5514.json"));
+  Ship plain = ship;
+  plain.forces.hull.model = "none";
+  const SimulationModel model = build_simulation_model(plain);
+  DoubleBodyOptions whole;
+  whole.use_symmetry = false;
+  const DoubleBody a = solve_double_body(ship.hull, rest_placement(model), Eigen::Vector3d::Zero(), 1025.0, whole);
+  const DoubleBody b = solve_double_body(ship.hull, rest_placement(model), Eigen::Vector3d::Zero(), 1025.0);
+  ASSERT_EQ(a.panels.size(), b.panels.size());
+  ASSERT_FALSE(a.mirrored);
+  ASSERT_TRUE(b.mirrored);  // the 5514 at rest is its own mirror image: the half systems ran
+  EXPECT_LT((a.source_strength - b.source_strength).norm(), 1e-9 * a.source_strength.norm());
+  EXPECT_LT((a.potential - b.potential).norm(), 1e-9 * a.potential.norm());
+  double dv = 0.0, v = 0.0;
+  for (std::size_t k = 0; k < a.velocity.size(); ++k) {
+    dv = std::max(dv, (a.velocity[k] - b.velocity[k]).norm());
+    v = std::max(v, a.velocity[k].norm());
+  }
+  EXPECT_LT(dv, 1e-9 * v);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const double scale = std::sqrt(a.added_mass(i, i) * a.added_mass(j, j));
+      EXPECT_NEAR(b.added_mass(i, j), a.added_mass(i, j), 1e-9 * scale) << i << j;
+      if ((i % 2) != (j % 2)) {  // symmetric with antisymmetric: zero to the rounding of the sum
+        EXPECT_LE(std::abs(b.added_mass(i, j)), 1e-13 * scale) << "A" << i + 1 << j + 1;
+      }
+    }
+}
+
 // The calibrated 5514, rudders amidships, 18 kn, 600 s: the heading stays within 0.1 deg,
 // and at the start the hull's side force and yaw moment are zero.
 TEST(MirrorSymmetry, Flow5514RudderAmidshipsHoldsItsHeadingFor600Seconds) {

@@ -2,7 +2,9 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <thread>
 
 #include "dissel/core/error.h"
@@ -32,6 +34,144 @@ void parallel_for(int n, int threads, const Body& body) {
     pool.emplace_back([&body, begin, end] { body(begin, end); });
   }
   for (auto& th : pool) th.join();
+}
+
+
+// The mirror partner (in y = 0) of every panel, or empty when the wetted surface is not its
+// own mirror image: each panel's vertices mirrored must be another panel's, to 1e-9 of the
+// largest coordinate, the rest waterplane level in y (body.up.y = 0, to 1e-12) and the reference point
+// on y = 0. Panels on the centre plane (their own mirror) are refused too.
+std::vector<int> mirror_partners(const DoubleBody& body, const Eigen::Vector3d& reference_point) {
+  const int n = int(body.panels.size());
+  // A level rest in y to 1e-12: the equilibrium of a symmetric hull comes out at a heel of
+  // a few 1e-18 rad (Newton's rounding), a height difference far below the 1e-9 match below.
+  if (n == 0 || std::abs(body.up.y()) > 1e-12 || reference_point.y() != 0.0) return {};
+  double scale = 1.0;
+  for (const Triangle& t : body.panels)
+    for (const auto& p : t) scale = std::max(scale, p.cwiseAbs().maxCoeff());
+  const double quantum = 1e-9 * scale;
+  using Key = std::array<long long, 9>;
+  auto key = [&](const Triangle& t, double sign) {
+    std::array<std::array<long long, 3>, 3> v;
+    for (int i = 0; i < 3; ++i)
+      v[i] = {std::llround(t[i].x() / quantum), std::llround(sign * t[i].y() / quantum), std::llround(t[i].z() / quantum)};
+    std::sort(v.begin(), v.end());
+    Key k;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) k[3 * i + j] = v[i][j];
+    return k;
+  };
+  std::map<Key, int> index;
+  for (int k = 0; k < n; ++k)
+    if (!index.emplace(key(body.panels[k], 1.0), k).second) return {};
+  std::vector<int> partner(n, -1);
+  for (int k = 0; k < n; ++k) {
+    const auto it = index.find(key(body.panels[k], -1.0));
+    if (it == index.end() || it->second == k) return {};
+    partner[k] = it->second;
+  }
+  for (int k = 0; k < n; ++k)
+    if (partner[partner[k]] != k || (body.centroids[k].y() > 0.0) == (body.centroids[partner[k]].y() > 0.0)) return {};
+  return partner;
+}
+
+// The solve of solve_double_body on the port half (centroid y > 0), for a surface with mirror
+// partners. With sigma on the starboard partner +sigma (symmetric modes: surge, heave,
+// pitch) or -sigma (sway, roll, yaw), the normal velocity at a port centroid i is the sum
+// over port panels j of (a_ij +- b_ij) sigma_j, a the influence of panel j and its
+// waterplane image, b that of its mirror partner and the partner's image. The second pass
+// evaluates the port centroids and mirrors them: the symmetric modes' potential is even in
+// y and their velocity mirrors (v_y changes sign), the antisymmetric modes' is odd.
+void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const std::vector<int>& partner,
+                    const Eigen::MatrixXd& rhs, const DoubleBodyOptions& options, double density_kg_m3) {
+  const int n = int(body.panels.size());
+  const double ratio = options.panel.far_field_ratio;
+  std::vector<int> half;
+  for (int k = 0; k < n; ++k)
+    if (body.centroids[k].y() > 0.0) half.push_back(k);
+  const int m = int(half.size());
+  Eigen::MatrixXd direct(m, m), mirrored(m, m);
+  Eigen::VectorXd self_potential(m);
+  parallel_for(m, options.threads, [&](int begin, int end) {
+    for (int jj = begin; jj < end; ++jj) {
+      const int j = half[jj], jm = partner[j];
+      for (int ii = 0; ii < m; ++ii) {
+        const int i = half[ii];
+        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
+        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
+        const SourceInfluence c = source_triangle(body.panels[jm], body.centroids[i], ratio);
+        const SourceInfluence d = source_triangle(images[jm], body.centroids[i], ratio);
+        direct(ii, jj) = body.normals[i].dot(a.velocity + b.velocity);
+        mirrored(ii, jj) = body.normals[i].dot(c.velocity + d.velocity);
+        if (ii == jj) self_potential[jj] = a.potential;
+      }
+      direct(jj, jj) += 0.5 - body.normals[j].dot(source_triangle(body.panels[j], body.centroids[j], ratio).velocity);
+    }
+  });
+  if (options.panel.curvature_correction) {
+    const TriangleMesh closed = double_body_mesh(body);
+    if (int(closed.triangles.size()) == 2 * n) {
+      const Eigen::VectorXd h = panel_mean_curvature(closed, options.panel.feature_angle_rad);
+      for (int jj = 0; jj < m; ++jj) {
+        const double integral_inv_r = -4.0 * std::numbers::pi * self_potential[jj];
+        direct(jj, jj) += h[half[jj]] * integral_inv_r / (8.0 * std::numbers::pi);
+      }
+    }
+  }
+  const std::array<int, 3> even = {0, 2, 4}, odd = {1, 3, 5};
+  Eigen::MatrixXd rhs_even(m, 3), rhs_odd(m, 3);
+  for (int ii = 0; ii < m; ++ii)
+    for (int c = 0; c < 3; ++c) rhs_even(ii, c) = rhs(half[ii], even[c]), rhs_odd(ii, c) = rhs(half[ii], odd[c]);
+  const Eigen::MatrixXd s_even = Eigen::PartialPivLU<Eigen::MatrixXd>(direct + mirrored).solve(rhs_even);
+  const Eigen::MatrixXd s_odd = Eigen::PartialPivLU<Eigen::MatrixXd>(direct - mirrored).solve(rhs_odd);
+  body.source_strength = Eigen::MatrixXd::Zero(n, 6);
+  for (int ii = 0; ii < m; ++ii) {
+    const int k = half[ii], km = partner[k];
+    for (int c = 0; c < 3; ++c) {
+      body.source_strength(k, even[c]) = body.source_strength(km, even[c]) = s_even(ii, c);
+      body.source_strength(k, odd[c]) = s_odd(ii, c);
+      body.source_strength(km, odd[c]) = -s_odd(ii, c);
+    }
+  }
+
+  body.potential = Eigen::MatrixXd::Zero(n, 6);
+  body.velocity.assign(n, Eigen::Matrix<double, 3, 6>::Zero());
+  parallel_for(m, options.threads, [&](int begin, int end) {
+    for (int ii = begin; ii < end; ++ii) {
+      const int i = half[ii];
+      Eigen::Matrix<double, 1, 6> phi = Eigen::Matrix<double, 1, 6>::Zero();
+      Eigen::Matrix<double, 3, 6> vel = Eigen::Matrix<double, 3, 6>::Zero();
+      for (int j = 0; j < n; ++j) {
+        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
+        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
+        const auto sigma = body.source_strength.row(j);
+        phi += (a.potential + b.potential) * sigma;
+        vel += (a.velocity + b.velocity) * sigma;
+      }
+      const Eigen::Vector3d& nrm = body.normals[i];
+      vel -= nrm * (nrm.transpose() * vel);
+      vel += nrm * rhs.row(i);
+      body.potential.row(i) = phi;
+      body.velocity[i] = vel;
+      // The partner: phi even (symmetric modes) or odd, the velocity mirrored in y and, for the
+      // odd modes, negated.
+      const int im = partner[i];
+      Eigen::Matrix<double, 1, 6> phi_m = phi;
+      Eigen::Matrix<double, 3, 6> vel_m = vel;
+      vel_m.row(1) = -vel.row(1);
+      for (int c : odd) {
+        phi_m(c) = -phi(c);
+        vel_m.col(c) = -vel_m.col(c);
+      }
+      body.potential.row(im) = phi_m;
+      body.velocity[im] = vel_m;
+    }
+  });
+
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < n; ++k) a -= density_kg_m3 * body.areas[k] * rhs.row(k).transpose() * body.potential.row(k);
+  body.added_mass = 0.5 * (a + a.transpose());
+  body.mirrored = true;
 }
 
 }  // namespace
@@ -80,8 +220,19 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
     images[k] = {body.image(t[0]), body.image(t[2]), body.image(t[1])};
   }
 
-  // Normal-velocity influence of panel j and its image at centroid i: column j holds panel j.
   const double ratio = options.panel.far_field_ratio;
+  Eigen::MatrixXd rhs(n, 6);
+  for (int k = 0; k < n; ++k) {
+    rhs.block<1, 3>(k, 0) = body.normals[k].transpose();
+    rhs.block<1, 3>(k, 3) = (body.centroids[k] - reference_point).cross(body.normals[k]).transpose();
+  }
+  const std::vector<int> partner = options.use_symmetry ? mirror_partners(body, reference_point) : std::vector<int>{};
+  if (!partner.empty()) {
+    solve_mirrored(body, images, partner, rhs, options, density_kg_m3);
+    return body;
+  }
+
+  // Normal-velocity influence of panel j and its image at centroid i: column j holds panel j.
   Eigen::MatrixXd normal_influence(n, n);
   Eigen::VectorXd self_potential(n);
   parallel_for(n, options.threads, [&](int begin, int end) {
@@ -109,11 +260,6 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
     }
   }
 
-  Eigen::MatrixXd rhs(n, 6);
-  for (int k = 0; k < n; ++k) {
-    rhs.block<1, 3>(k, 0) = body.normals[k].transpose();
-    rhs.block<1, 3>(k, 3) = (body.centroids[k] - reference_point).cross(body.normals[k]).transpose();
-  }
   body.source_strength = Eigen::PartialPivLU<Eigen::MatrixXd>(normal_influence).solve(rhs);
 
   // Second pass: potential and velocity at every centroid from the solved strengths.

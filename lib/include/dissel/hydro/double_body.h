@@ -27,9 +27,17 @@ struct DoubleBodyOptions {
   double sliver_area_ratio = 1e-3;
   // Threads for the influence loops; 0 = all hardware threads.
   int threads = 0;
+  // Solve a wetted surface that is its own mirror image in y = 0 (every panel has a mirror
+  // partner, the reference point on y = 0) as two half systems, the symmetric modes (surge,
+  // heave, pitch) and the antisymmetric ones (sway, roll, yaw), with the mirror panels'
+  // influence folded in: a quarter of the LU work, and the symmetry exact. Any other
+  // surface is solved whole.
+  bool use_symmetry = true;
 };
 
 struct DoubleBody {
+  // Solved as two mirror half systems (DoubleBodyOptions::use_symmetry), not whole.
+  bool mirrored = false;
   // The wetted hull at rest (the lower half of the double body), hull frame, outward.
   std::vector<std::array<Eigen::Vector3d, 3>> panels;
   std::vector<int> parent_triangle;  // index into the hull mesh's triangles
