@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include "dissel/core/error.h"
 #include "dissel/dynamics/rhs.h"
@@ -30,6 +31,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr int kNs = 12;  // fitted states kX..kR; kRudder is prescribed, not a state here
 using Jet = ceres::Jet<double, kNs + 1>;  // 12 states and the rudder angle
+// The right-hand side for it is compiled once, in the library (dynamics/rhs.h).
+static_assert(std::is_same_v<Jet, Jet13>);
 using Vec12 = Eigen::Matrix<double, kNs, 1>;
 using Mat12 = Eigen::Matrix<double, kNs, kNs>;
 

@@ -16,6 +16,11 @@ double value_of(const ceres::Jet<T, N>& x) {
   return value_of(x.a);
 }
 
+// The inverse's Jet (12 fitted states and the rudder angle): the width for which the
+// right-hand side and the potential-flow hull are compiled once, in the library
+// (extern template in dynamics/rhs.h and forces/dissel_hull.h).
+using Jet13 = ceres::Jet<double, 13>;
+
 template <typename T>
 using Vector3 = Eigen::Matrix<T, 3, 1>;
 template <typename T>

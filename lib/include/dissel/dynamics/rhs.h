@@ -204,4 +204,17 @@ StateVector<T> state_derivative(const SimulationModel& model, const ModelParamet
   return dx;
 }
 
+// Compiled once, in the library (lib/src/dynamics/rhs_double.cpp, rhs_jet13.cpp), for double
+// and for the inverse's Jet13; other scalars instantiate the templates above where they are
+// used. The whole model is instantiated under these calls, so each user of the right-hand
+// side would otherwise compile its own copy (CI time, docs/performance.md).
+#define DISSEL_RHS_INSTANCES(PREFIX, T)                                                               \
+  PREFIX template Wrench<T> hydrostatic_wrench<T>(const SimulationModel&, const StateVector<T>&,       \
+                                                  const Matrix3<T>&, RhsWorkspace<T>&, T*);            \
+  PREFIX template StateVector<T> state_derivative<T>(const SimulationModel&, const ModelParameters<T>&, \
+                                                     const StateVector<T>&, const Commands<T>&,        \
+                                                     RhsWorkspace<T>&, ForceBreakdown<T>*);
+DISSEL_RHS_INSTANCES(extern, double)
+DISSEL_RHS_INSTANCES(extern, Jet13)
+
 }  // namespace dissel

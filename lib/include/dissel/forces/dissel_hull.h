@@ -917,4 +917,13 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
   return out;
 }
 
+// Compiled once, in the library (lib/src/forces/dissel_hull_double.cpp, dissel_hull_jet13.cpp),
+// for double and for the inverse's Jet13; other scalars instantiate it where they use it.
+#define DISSEL_HULL_INSTANCES(PREFIX, T)                                                       \
+  PREFIX template Wrench<T> DisselHullModel::evaluate_detailed<T>(                             \
+      const KinematicState<T>&, const ModelParameters<T>&, DisselHullBreakdown<T>*,            \
+      std::vector<double>*, DisselHullModel::PressurePath) const;
+DISSEL_HULL_INSTANCES(extern, double)
+DISSEL_HULL_INSTANCES(extern, Jet13)
+
 }  // namespace dissel
