@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, command 2: installs what is missing, builds and runs every test.
 #   1. Release build, the whole ctest suite;
-#   2. ASan+UBSan build (-DDISSEL_SANITIZE=ON), the ctest suite again (less the 5514-hull tests);
+#   2. ASan+UBSan build (-DDISSEL_SANITIZE=ON), the ctest suite again (the potential-flow hull
+#      tests on coarser meshes of the same hulls, less a few 5514 tests named below);
 #   3. each libFuzzer target for a bounded time (scripts/fuzz.sh).
 # --quick runs step 1 only. FUZZ_SECONDS (default 10) sets the time per fuzz target.
 set -euo pipefail
@@ -22,11 +23,15 @@ echo "== Sanitizer build (ASan + UBSan) and tests"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DDISSEL_SANITIZE=ON \
   -DDISSEL_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$jobs"
-# Left out here (they run in the Release stage above): the tests whose process builds the
-# 5514 potential-flow hull (the calibration campaign-file tests among them). Its double-body precompute, 3 s in Release, takes about 150 s under
-# ASan at -O1, which puts each of them near or past the 300 s per-test limit; the code they
-# exercise is the same as the other hull tests', which do run here on small meshes.
-slow_under_asan='FastPressure5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging'
+# The tests that build a potential-flow hull from a ship file of data/ships/ (the Wigley, the
+# 5514) run here on a coarser mesh of the same hull (tests/support/hull_test_ships.h): the
+# double-body precompute of the full meshes, 1-3 s in Release, takes 100-150 s under ASan at
+# -O1, near or past the 300 s per-test limit on a loaded machine. Left out here (they run in
+# the Release stage above): the tests that read the campaign, case and report files, which
+# name the full 5514 mesh, and the 5514 inverse round trips (a least-squares fit with Jet
+# derivatives through every step, minutes under ASan); the code they exercise is the same as
+# that of the hull, captive and inverse tests that do run here.
+slow_under_asan='CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 

@@ -7,6 +7,11 @@ target_compile_definitions(dissel_test_support INTERFACE
   DISSEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DISSEL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_include_directories(dissel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests that build a potential-flow hull take a coarser mesh of it under the sanitizers
+# (support/hull_test_ships.h).
+if(DISSEL_SANITIZE)
+  target_compile_definitions(dissel_test_support INTERFACE DISSEL_TEST_UNDER_SANITIZERS)
+endif()
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -23,6 +23,7 @@
 #include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
+#include "support/hull_test_ships.h"
 #include "support/test_util.h"
 
 namespace dissel::calibration {
@@ -495,7 +496,11 @@ TEST(Constants, LiftFractionReachesThePredictionsAndTheCalibratedShip) {
   const std::string csv = write_temp("wigley-drift.csv",
                                      "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN,yaw_kNm\n"
                                      "a,6,0,0,12,100,1000\n");
-  const std::string text = R"({"ship": ")" + test::project_path("data/ships/wigley.json") + R"(",
+  // (Under the sanitizers on the coarser Wigley mesh: support/hull_test_ships.h.)
+  const std::string wigley = test::kUnderSanitizers
+                                 ? write_temp("wigley.json", test::hull_test_ship_json("wigley.json").dump(2))
+                                 : test::project_path("data/ships/wigley.json");
+  const std::string text = R"({"ship": ")" + wigley + R"(",
     "ship_overrides": {"/forces": {"hull": {"model": "dissel", "dissel": {"cross_flow_drag": 0.3}}}},
     "constants": [{"name": "lift_fraction", "lower": 0.5, "upper": 1}, {"name": "cross_flow_drag", "lower": 0, "upper": 1}],
     "data": [{"type": "captive", "file": ")" + csv + R"(", "components": ["sway_kN", "yaw_kNm"], "propeller_rps": 0,

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "support/hull_test_ships.h"
 #include "support/test_util.h"
 #include "support/text_files.h"
 
@@ -241,7 +242,8 @@ TEST_F(CliTest, ExampleCaseFilesRun) {
 // --- captive
 
 TEST_F(CliTest, AddedMassOfTheWigleyDoubleBodyIsSymmetricAndPositive) {
-  const Result r = dissel("added-mass " + ship("wigley.json") + " --json");
+  // (Under the sanitizers on the coarser Wigley mesh: support/hull_test_ships.h.)
+  const Result r = dissel("added-mass " + quoted(hull_test_ship(dir_, "wigley.json")) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = json_of(r);
   const Json& a = j["added_mass"];
@@ -260,8 +262,10 @@ TEST_F(CliTest, AddedMassOfTheWigleyDoubleBodyIsSymmetricAndPositive) {
 
 TEST_F(CliTest, WaveResistancePanelModeIsReportedBesideMichell) {
   // The Wigley of data/ships at Fn 0.35: both source modes, C_w = R_w / (1/2 rho U^2 S).
-  const Result m = dissel("wave-resistance " + ship("wigley.json") + " --froude 0.35 --json");
-  const Result p = dissel("wave-resistance " + ship("wigley.json") + " --froude 0.35 --method panel --json");
+  // (Under the sanitizers on the coarser Wigley mesh: support/hull_test_ships.h.)
+  const std::string wigley = quoted(hull_test_ship(dir_, "wigley.json"));
+  const Result m = dissel("wave-resistance " + wigley + " --froude 0.35 --json");
+  const Result p = dissel("wave-resistance " + wigley + " --froude 0.35 --method panel --json");
   ASSERT_EQ(m.exit_code, 0) << m.err;
   ASSERT_EQ(p.exit_code, 0) << p.err;
   const Json jm = json_of(m), jp = json_of(p);
@@ -281,8 +285,10 @@ TEST_F(CliTest, PressureWritesVtkFilesAndRefusesAShipWithoutThePotentialFlowHull
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("/forces/hull/model"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "hull_pressure.vtk"));
-  // The Wigley hull with the "dissel" hull force, written beside the test.
-  Json w = Json::parse(read_text(project_path("data/ships/wigley.json")));
+  // The Wigley hull with the "dissel" hull force, written beside the test (under the
+  // sanitizers on the coarser mesh: support/hull_test_ships.h).
+  Json w = kUnderSanitizers ? hull_test_ship_json("wigley.json")
+                            : Json::parse(read_text(project_path("data/ships/wigley.json")));
   w["forces"]["hull"] = {{"model", "dissel"}};
   write_text(dir_ / "wigley-dissel.json", w.dump(2));
   const Result r = dissel("pressure wigley-dissel.json --speed-kn 12 --drift-deg 3 --out out --json");
@@ -301,7 +307,8 @@ TEST_F(CliTest, Captive5514DataGivesSevenFiniteRuns) {
   const std::string cases = shared_data_path("5514_captive.csv");
   DISSEL_REQUIRE_FILE(cases);
   // Runs 1100 and 1153 set the rudder to 39.7 and 39.8 deg, beyond the ship file's 35 deg stop.
-  const Result r = dissel("captive " + ship("5514.json") + " --cases " + quoted(cases) +
+  // (Under the sanitizers on the coarser 5514 mesh: support/hull_test_ships.h.)
+  const Result r = dissel("captive " + quoted(hull_test_ship(dir_, "5514.json")) + " --cases " + quoted(cases) +
                           " --max-rudder-deg 40 --json --out out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json runs = json_of(r)["runs"];

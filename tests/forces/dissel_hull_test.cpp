@@ -15,6 +15,7 @@
 #include "dissel/dynamics/model.h"
 #include "dissel/forces/dissel_hull.h"
 #include "dissel/io/ship_file.h"
+#include "support/hull_test_ships.h"
 #include "support/test_bodies.h"
 #include "support/test_meshes.h"
 
@@ -407,14 +408,15 @@ TEST(DisselHullLift, KirchhoffRollMomentInATurnActsAtTheWaterplane) {
 }
 
 // ---- the fast pressure integration against the reference full loop ----------------------
-// (docs/dissel-hull.md, "Speed"): the 5514 offsets hull (5730 triangles) at attitudes that
-// keep, break and rebuild the precomputed deep sum, in double and with 13-wide Jets.
+// (docs/dissel-hull.md, "Speed"): the 5514 offsets hull (5730 triangles; under the sanitizers
+// the same hull at 9 girth points) at attitudes that keep, break and rebuild the precomputed
+// deep sum, in double and with 13-wide Jets.
 
 class FastPressure5514 : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = new SimulationModel(build_simulation_model(load_ship(std::string(DISSEL_SOURCE_DIR) +
-                                                                  "/data/ships/5514.json")));
+    // Under the sanitizers on the coarser mesh of the same hull (support/hull_test_ships.h).
+    model_ = new SimulationModel(build_simulation_model(test::load_hull_test_ship("5514.json")));
   }
   static void TearDownTestSuite() { delete model_; }
   static const DisselHullModel& hull() { return std::get<DisselHullModel>(model_->hull_model); }
