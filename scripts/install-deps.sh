@@ -3,7 +3,7 @@
 # Run as root (or with sudo available). Used by scripts/run.sh and scripts/test.sh.
 # chromium: the report test opens the HTML report in headless Chromium (docs/report.md).
 set -euo pipefail
-packages=(build-essential cmake pkg-config
+packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev nlohmann-json3-dev
           libgtest-dev libcli11-dev libbenchmark-dev
           clang libclang-rt-14-dev gnuplot-nox chromium)

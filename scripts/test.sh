@@ -20,7 +20,9 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 echo "== Sanitizer build (ASan + UBSan) and tests"
 # -O1 without debug information: the sanitizers need no more, and the build is about a third
 # shorter than RelWithDebInfo (CI budget, docs/performance.md).
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DDISSEL_SANITIZE=ON \
+generator=()  # Ninja for a new tree, as in scripts/build.sh
+if [ ! -f build-sanitize/CMakeCache.txt ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+cmake "${generator[@]}" -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DDISSEL_SANITIZE=ON \
   -DDISSEL_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$jobs"
 # The tests that build a potential-flow hull from a ship file of data/ships/ (the Wigley, the
