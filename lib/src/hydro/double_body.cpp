@@ -37,6 +37,48 @@ void parallel_for(int n, int threads, const Body& body) {
 }
 
 
+// The potential and velocity of the six unit solutions at centroid i, from the solved source
+// strengths. The normal component is the boundary condition itself (rhs row i); the discrete
+// sum holds it only to round-off and the curvature term, so it is set exactly.
+void centroid_flow(const DoubleBody& body, const std::vector<Triangle>& images, const Eigen::MatrixXd& rhs,
+                   double ratio, int i, Eigen::Matrix<double, 1, 6>& phi, Eigen::Matrix<double, 3, 6>& vel) {
+  phi.setZero();
+  vel.setZero();
+  for (int j = 0; j < int(body.panels.size()); ++j) {
+    const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
+    const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
+    const auto sigma = body.source_strength.row(j);
+    phi += (a.potential + b.potential) * sigma;
+    vel += (a.velocity + b.velocity) * sigma;
+  }
+  const Eigen::Vector3d& nrm = body.normals[i];
+  vel -= nrm * (nrm.transpose() * vel);
+  vel += nrm * rhs.row(i);
+}
+
+// The self-term correction of solve_radiation (docs/panel-method.md) for the panels `which`
+// (diagonal entry k of `influence` is panel which[k], whose self potential is self_potential[k]),
+// with the curvature taken on the closed double body so that waterline edges are interior.
+void add_curvature_correction(const DoubleBody& body, const DoubleBodyOptions& options, const std::vector<int>& which,
+                              const Eigen::VectorXd& self_potential, Eigen::MatrixXd& influence) {
+  if (!options.panel.curvature_correction) return;
+  const TriangleMesh closed = double_body_mesh(body);
+  if (int(closed.triangles.size()) != 2 * int(body.panels.size())) return;
+  const Eigen::VectorXd h = panel_mean_curvature(closed, options.panel.feature_angle_rad);
+  for (int k = 0; k < int(which.size()); ++k) {
+    const double integral_inv_r = -4.0 * std::numbers::pi * self_potential[k];
+    influence(k, k) += h[which[k]] * integral_inv_r / (8.0 * std::numbers::pi);
+  }
+}
+
+// A = -rho sum over panels of area n_i phi_j (symmetric part).
+Eigen::Matrix<double, 6, 6> added_mass_of(const DoubleBody& body, const Eigen::MatrixXd& rhs, double density_kg_m3) {
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < int(body.panels.size()); ++k)
+    a -= density_kg_m3 * body.areas[k] * rhs.row(k).transpose() * body.potential.row(k);
+  return 0.5 * (a + a.transpose());
+}
+
 // The mirror partner (in y = 0) of every panel, or empty when the wetted surface is not its
 // own mirror image: each panel's vertices mirrored must be another panel's, to 1e-9 of the
 // largest coordinate, the rest waterplane level in y (body.up.y = 0, to 1e-12) and the reference point
@@ -108,16 +150,7 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
       direct(jj, jj) += 0.5 - body.normals[j].dot(source_triangle(body.panels[j], body.centroids[j], ratio).velocity);
     }
   });
-  if (options.panel.curvature_correction) {
-    const TriangleMesh closed = double_body_mesh(body);
-    if (int(closed.triangles.size()) == 2 * n) {
-      const Eigen::VectorXd h = panel_mean_curvature(closed, options.panel.feature_angle_rad);
-      for (int jj = 0; jj < m; ++jj) {
-        const double integral_inv_r = -4.0 * std::numbers::pi * self_potential[jj];
-        direct(jj, jj) += h[half[jj]] * integral_inv_r / (8.0 * std::numbers::pi);
-      }
-    }
-  }
+  add_curvature_correction(body, options, half, self_potential, direct);
   const std::array<int, 3> even = {0, 2, 4}, odd = {1, 3, 5};
   Eigen::MatrixXd rhs_even(m, 3), rhs_odd(m, 3);
   for (int ii = 0; ii < m; ++ii)
@@ -139,18 +172,9 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
   parallel_for(m, options.threads, [&](int begin, int end) {
     for (int ii = begin; ii < end; ++ii) {
       const int i = half[ii];
-      Eigen::Matrix<double, 1, 6> phi = Eigen::Matrix<double, 1, 6>::Zero();
-      Eigen::Matrix<double, 3, 6> vel = Eigen::Matrix<double, 3, 6>::Zero();
-      for (int j = 0; j < n; ++j) {
-        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
-        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
-        const auto sigma = body.source_strength.row(j);
-        phi += (a.potential + b.potential) * sigma;
-        vel += (a.velocity + b.velocity) * sigma;
-      }
-      const Eigen::Vector3d& nrm = body.normals[i];
-      vel -= nrm * (nrm.transpose() * vel);
-      vel += nrm * rhs.row(i);
+      Eigen::Matrix<double, 1, 6> phi;
+      Eigen::Matrix<double, 3, 6> vel;
+      centroid_flow(body, images, rhs, ratio, i, phi, vel);
       body.potential.row(i) = phi;
       body.velocity[i] = vel;
       // The partner: phi even (symmetric modes) or odd, the velocity mirrored in y and, for the
@@ -168,9 +192,7 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
     }
   });
 
-  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int k = 0; k < n; ++k) a -= density_kg_m3 * body.areas[k] * rhs.row(k).transpose() * body.potential.row(k);
-  body.added_mass = 0.5 * (a + a.transpose());
+  body.added_mass = added_mass_of(body, rhs, density_kg_m3);
   body.mirrored = true;
 }
 
@@ -247,18 +269,9 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
       normal_influence(j, j) += 0.5 - body.normals[j].dot(source_triangle(body.panels[j], body.centroids[j], ratio).velocity);
     }
   });
-  if (options.panel.curvature_correction) {
-    // The same self-term correction as solve_radiation (docs/panel-method.md), with the
-    // curvature taken on the closed double body so that waterline edges are interior edges.
-    const TriangleMesh closed = double_body_mesh(body);
-    if (int(closed.triangles.size()) == 2 * n) {
-      const Eigen::VectorXd h = panel_mean_curvature(closed, options.panel.feature_angle_rad);
-      for (int j = 0; j < n; ++j) {
-        const double integral_inv_r = -4.0 * std::numbers::pi * self_potential[j];
-        normal_influence(j, j) += h[j] * integral_inv_r / (8.0 * std::numbers::pi);
-      }
-    }
-  }
+  std::vector<int> every(n);
+  for (int j = 0; j < n; ++j) every[j] = j;
+  add_curvature_correction(body, options, every, self_potential, normal_influence);
 
   body.source_strength = Eigen::PartialPivLU<Eigen::MatrixXd>(normal_influence).solve(rhs);
 
@@ -267,28 +280,15 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
   body.velocity.assign(n, Eigen::Matrix<double, 3, 6>::Zero());
   parallel_for(n, options.threads, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      Eigen::Matrix<double, 1, 6> phi = Eigen::Matrix<double, 1, 6>::Zero();
-      Eigen::Matrix<double, 3, 6> vel = Eigen::Matrix<double, 3, 6>::Zero();
-      for (int j = 0; j < n; ++j) {
-        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
-        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
-        const auto sigma = body.source_strength.row(j);
-        phi += (a.potential + b.potential) * sigma;
-        vel += (a.velocity + b.velocity) * sigma;
-      }
-      // The normal component is the boundary condition itself; the discrete sum holds it only
-      // to round-off and the curvature term, so it is set exactly.
-      const Eigen::Vector3d& nrm = body.normals[i];
-      vel -= nrm * (nrm.transpose() * vel);
-      vel += nrm * rhs.row(i);
+      Eigen::Matrix<double, 1, 6> phi;
+      Eigen::Matrix<double, 3, 6> vel;
+      centroid_flow(body, images, rhs, ratio, i, phi, vel);
       body.potential.row(i) = phi;
       body.velocity[i] = vel;
     }
   });
 
-  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int k = 0; k < n; ++k) a -= density_kg_m3 * body.areas[k] * rhs.row(k).transpose() * body.potential.row(k);
-  body.added_mass = 0.5 * (a + a.transpose());
+  body.added_mass = added_mass_of(body, rhs, density_kg_m3);
   return body;
 }
 
