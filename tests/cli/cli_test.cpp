@@ -521,16 +521,17 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
 
 // The priors through the program: the 40 s 5514 track of the test above (a 10 deg step from a
 // straight approach), inverted with the held prior and the approach amidships, the weight given
-// (a noise-free track: the discrepancy principle would flatten it, see docs/inverse.md); the
-// summary says which priors ran. Then the same with the noise overstated and the weight left
-// to the search, which flattens the history away from the given first angle: a warning says
-// so and the status is not "ok". Bad values of the new options are refused, naming the option.
+// (a noise-free track: the discrepancy principle would flatten it, see docs/inverse.md; 10 /rad:
+// at 3 /rad the knots' 95 % band is +-20 deg and the fit stops within the noise on an
+// oscillating history, status "poorly_determined"); the summary says which priors ran. Then
+// the same with the noise overstated and the weight left to the search, which flattens the
+// history away from the given first angle: a warning says so and the status is not "ok". Bad values of the new options are refused, naming the option.
 TEST_F(CliTest, Invert5514WithTheHeldPriorAndAKnownFirstAngle) {
   const Result sim = simulate_5514_step_track();
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const Result r = dissel("invert " + ship("5514.json") +
                           " --track sim/timeseries.csv --speed-kn 18 --noise-m 0.05 --rudder-prior held "
-                          "--initial-rudder-deg 0 --smoothing-weight 3 --out inv --json");
+                          "--initial-rudder-deg 0 --smoothing-weight 10 --out inv --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = json_of(r);
   EXPECT_EQ(s["rudder_prior"].get<std::string>(), "held");

@@ -3,8 +3,11 @@
 // damping removed. The energy is the kinetic energy with the added mass, 1/2 nu^T (M_RB + A)
 // nu, plus the hydrostatic potential m g z_G - rho g (integral of z over the submerged
 // volume), body-exact. With every dissipative term off (cross-flow drag, friction, the
-// rudders) it is conserved; with them on it never grows. At forward speed the growth the
-// issue describes is still there (docs/forward-model.md): not tested here yet.
+// rudders) it is conserved; with them on it never grows.
+// At forward speed, with the declared heave and pitch damping at zero and the computed wave
+// radiation damping (forces.radiation_damping) in its place, the heave and roll swings of a
+// straight run and of a 20 deg turn at 18 kn do not grow over 600 s (docs/forward-model.md;
+// before, the heave swing grew from 0.34 m to 3.9 m in the turn).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +18,7 @@
 #include "dissel/forces/kinematics.h"
 #include "dissel/geometry/submerged.h"
 #include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
 #include "support/test_util.h"
 
 namespace dissel {
@@ -41,6 +45,7 @@ std::vector<double> released(Ship ship, bool dissipation) {
   ship.forces.vertical_damping = {};
   ship.forces.roll_damping = {};
   if (!dissipation) {
+    ship.forces.radiation_damping.model = "none";
     ship.forces.hull.dissel.friction = false;
     ship.rudders.clear();
   }
@@ -82,6 +87,44 @@ TEST(Energy, Flow5514FreeHeaveRollPitchAtZeroSpeedNeverGainsEnergy) {
   std::cout << "with dissipation: largest rise " << 100 * largest << " %, at the end " << 100 * e.back() << " %\n";
   EXPECT_LE(largest, 1e-4) << "the energy rose by " << 100 * largest << " % of the initial displacement's";
   EXPECT_LT(e.back(), 0.0);  // the rudders and friction take some out
+}
+
+// Max - min of a state over [t0, t1] of the run's records.
+double swing(const SimulationResult& r, int index, double t0, double t1) {
+  double lo = 1e300, hi = -1e300;
+  for (const auto& rec : r.records) {
+    if (rec.time_s < t0 || rec.time_s > t1) continue;
+    lo = std::min(lo, rec.state(index));
+    hi = std::max(hi, rec.state(index));
+  }
+  return hi - lo;
+}
+
+TEST(Energy, Flow5514AtSpeedHeaveAndRollSwingsDoNotGrowWithoutDeclaredVerticalDamping) {
+  Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
+  ship.forces.vertical_damping = {};
+  ASSERT_EQ(ship.forces.radiation_damping.model, "froude_krylov");
+  const SimulationModel m = build_simulation_model(ship);
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 18 * 1852.0 / 3600.0;
+  setup.duration_s = 590.0;
+  setup.output_interval_s = 0.5;
+  setup.integrator.time_step_s = 0.1;
+  for (double rudder_deg : {0.0, 20.0}) {
+    const ManoeuvreRun run = run_turning(m, m.parameters, setup, rudder_deg * kDeg);
+    ASSERT_TRUE(run.result.completed) << run.result.message;
+    const double end = run.result.records.back().time_s;
+    const double heave_early = swing(run.result, kZ, 50, 150), heave_late = swing(run.result, kZ, end - 100, end);
+    const double roll_early = swing(run.result, kRoll, 50, 150) / kDeg,
+                 roll_late = swing(run.result, kRoll, end - 100, end) / kDeg;
+    std::cout << rudder_deg << " deg rudder: heave swing " << heave_early << " m over 50-150 s, " << heave_late
+              << " m over the last 100 s; roll swing " << roll_early << " deg, " << roll_late << " deg\n";
+    EXPECT_LE(heave_late, heave_early + 0.01) << rudder_deg << " deg rudder";
+    EXPECT_LE(roll_late, roll_early + 0.1) << rudder_deg << " deg rudder";
+    // And the late swing is that of a settled run, not of a slow oscillation.
+    EXPECT_LT(heave_late, 0.01) << rudder_deg << " deg rudder";
+    EXPECT_LT(roll_late, 0.1) << rudder_deg << " deg rudder";
+  }
 }
 
 }  // namespace

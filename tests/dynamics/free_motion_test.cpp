@@ -19,6 +19,7 @@ SimulationModel wigley_without_hull_forces() {
   Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
   ship.rudders.clear();
   ship.forces = ForcesSpec{};  // hull "none", no damping
+  ship.forces.radiation_damping.model = "none";
   return build_simulation_model(ship);
 }
 
@@ -125,6 +126,7 @@ TEST(FreeMotion, DampingRatiosGiveTheirLogarithmicDecrement) {
   Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
   ship.rudders.clear();
   ship.forces = ForcesSpec{};
+  ship.forces.radiation_damping.model = "none";  // the declared ratios alone
   ship.forces.vertical_damping.heave_damping_ratio = 0.1;
   ship.forces.roll_damping.linear_damping_ratio = 0.05;
   const SimulationModel m = build_simulation_model(ship);
@@ -150,6 +152,36 @@ TEST(FreeMotion, DampingRatiosGiveTheirLogarithmicDecrement) {
     EXPECT_NEAR(decrement / (2 * kPi * zeta / std::sqrt(1 - zeta * zeta)), 1.0, 0.03)
         << "state " << index << ", peaks " << p[0] << ", " << p[1] << ", " << p[2];
   }
+}
+
+// The computed radiation damping (forces.radiation_damping) acts as the linear damping it is:
+// the heave decay of the Wigley hull gives the logarithmic decrement of its damping ratio
+// B33 / (2 sqrt(C33 m)), and the ratio is that of a wave-making hull, not zero.
+TEST(FreeMotion, RadiationDampingGivesItsLogarithmicDecrement) {
+  Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
+  ship.rudders.clear();
+  ship.forces = ForcesSpec{};
+  ship.forces.radiation_damping.model = "froude_krylov";
+  const SimulationModel m = build_simulation_model(ship);
+  const double lpp = ship.particulars.length_pp_m;
+  const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, m.mass_kg, m.cog_hull_m, 0.5 * lpp, lpp, "wigley");
+  const double stiffness = ship.water.density_kg_m3 * ship.water.gravity_m_s2 * eq.hydrostatics.waterplane_area_m2;
+  const double zeta = m.radiation_damping(0, 0) / (2 * std::sqrt(stiffness * m.mass_kg));
+  ASSERT_GT(zeta, 0.05);
+  ASSERT_LT(zeta, 0.5);
+  SimulationSetup setup;
+  setup.integrator.time_step_s = 0.01;
+  setup.output_interval_s = 0.01;
+  StepRudder rudder(0.0, 0.0);
+  setup.initial_state = rest_state(m, 0.0, 0.0);
+  setup.initial_state(kZ) += 0.02;
+  setup.duration_s = 4.5 * 2 * kPi / m.natural_frequency_rad_s[0];
+  const SimulationResult r = simulate(m, m.parameters, setup, rudder);
+  ASSERT_TRUE(r.completed) << r.message;
+  const std::vector<double> p = peaks(r, kZ, m.rest_cog_z_m);
+  ASSERT_GE(p.size(), 3u);
+  EXPECT_NEAR(std::log(p[1] / p[2]) / (2 * kPi * zeta / std::sqrt(1 - zeta * zeta)), 1.0, 0.03)
+      << "zeta " << zeta << ", peaks " << p[0] << ", " << p[1] << ", " << p[2];
 }
 
 TEST(FreeMotion, RestStateStaysAtRest) {

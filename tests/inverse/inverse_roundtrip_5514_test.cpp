@@ -150,9 +150,10 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
   // Issue 5's bound was 1 deg, measured 0.93 deg before the forward model was corrected
   // (2026-12-20: the symmetric flow, the rudder force normal to the blade, the located
-  // reversals). On the corrected model the same case measures 1.15 deg: the bound is no
-  // longer met, and docs/inverse.md says so. This guards the measured figure.
-  EXPECT_LT(hrms, 1.25);
+  // reversals: 1.15 deg; then the computed radiation damping in place of the declared 30 % in
+  // heave and pitch: 1.72 deg). The bound is not met, and docs/inverse.md says so. This
+  // guards the measured figure.
+  EXPECT_LT(hrms, 1.85);
   EXPECT_LT(hrms, 0.5 * rms);
   o.method = InverseOptions::Method::kQuasiSteady;
   const InverseResult q = invert_track(m, m.parameters, c.track, o);

@@ -70,6 +70,7 @@ Json full_forces() {
     "roll_damping": {"linear_n_m_s": 368.0, "quadratic_n_m_s2": 12.5, "linear_damping_ratio": 0.05,
                      "turning_roll_moment": true, "turning_roll_lever_m": -0.05},
     "vertical_damping": {"heave_damping_ratio": 0.25, "pitch_damping_ratio": 0.35},
+    "radiation_damping": {"model": "none"},
     "hydrostatics": {"model": "linear", "gm_transverse_m": 0.125, "gm_longitudinal_m": 10.0,
                      "waterplane_area_m2": 8.0},
     "added_mass": {"surge_kg": 1.5, "sway_kg": 2.5, "heave_kg": 3.5, "roll_kg_m2": 4.5,
@@ -160,6 +161,7 @@ TEST(ShipFile, OptionalSectionsTakeTheirDefaults) {
   EXPECT_EQ(s.forces.rudder.actuator_disk_kappa, none.rudder.actuator_disk_kappa);
   EXPECT_EQ(s.forces.propulsion.wake_c2_plus, none.propulsion.wake_c2_plus);
   EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_EQ(s.forces.radiation_damping.model, "froude_krylov");  // computed from the mesh
   EXPECT_FALSE(s.forces.roll_damping.turning_roll_moment);
 }
 
@@ -275,6 +277,7 @@ TEST(ShipFile, LoadsTheKvlcc2ShipFileWithoutAHull) {
   const Ship s = load_ship(path);
   EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kNone);
   EXPECT_TRUE(s.hull.triangles.empty());
+  EXPECT_EQ(s.forces.radiation_damping.model, "none");  // no mesh to compute it from
   EXPECT_EQ(s.water.density_kg_m3, 999.1);
   EXPECT_EQ(s.particulars.length_pp_m, 7.0);
   EXPECT_EQ(s.particulars.draft_m, 0.46);
@@ -708,6 +711,12 @@ INSTANTIATE_TEST_SUITE_P(
         Fault{"LeverNotANumber",
               [](Json& j) { at(j, "/forces/roll_damping/turning_roll_lever_m") = nullptr; },
               "/forces/roll_damping/turning_roll_lever_m", "null"},
+        Fault{"UnknownRadiationDampingModel",
+              [](Json& j) { at(j, "/forces/radiation_damping/model") = "strip"; },
+              "/forces/radiation_damping/model", "\"strip\""},
+        Fault{"RadiationDampingWithoutAHullMesh",
+              [](Json& j) { at(j, "/forces/radiation_damping/model") = "froude_krylov"; },
+              "/forces/radiation_damping/model", "\"froude_krylov\""},
         Fault{"UnknownHydrostaticsModel",
               [](Json& j) { at(j, "/forces/hydrostatics/model") = "panel"; },
               "/forces/hydrostatics/model", "\"panel\""},

@@ -1,10 +1,14 @@
 #include "dissel/dynamics/model.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 
 #include "dissel/core/error.h"
 #include "dissel/geometry/hydrostatics.h"
+#include "dissel/hydro/radiation_damping.h"
 
 namespace dissel {
 
@@ -84,6 +88,39 @@ SimulationModel build_simulation_model(const Ship& ship) {
                          ship.forces.roll_damping.linear_damping_ratio * critical(weight * gm_t, total_mass(3, 3));
   m.pitch_damping_n_m_s =
       ship.forces.vertical_damping.pitch_damping_ratio * critical(weight * gm_l, total_mass(4, 4));
+
+  // Natural frequencies (spec methods.md), and the wave-radiation damping at them.
+  const std::array<double, 3> stiffness = {rho_g * waterplane_m2, weight * gm_t, weight * gm_l};
+  for (int i = 0; i < 3; ++i) {
+    const double mass = total_mass(2 + i, 2 + i);
+    m.natural_frequency_rad_s[i] = stiffness[i] > 0.0 ? std::sqrt(stiffness[i] / mass) : 0.0;
+  }
+  if (ship.forces.radiation_damping.model == "froude_krylov") {
+    // Term (i, j) at sqrt(omega_i omega_j); an off-diagonal term is held within
+    // sqrt(B_ii B_jj), which it meets at a common frequency (Cauchy-Schwarz), so that the
+    // matrix stays positive semi-definite and the damping never feeds energy in.
+    std::map<double, Eigen::Matrix3d> at;
+    auto damping_at = [&](double omega) {
+      auto it = at.find(omega);
+      if (it == at.end()) it = at.emplace(omega, radiation_damping_froude_krylov(ship.hull, rest, m.cog_hull_m,
+                                                                                ship.water, omega)).first;
+      return it->second;
+    };
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) {
+        const double wi = m.natural_frequency_rad_s[i], wj = m.natural_frequency_rad_s[j];
+        if (!(wi > 0.0 && wj > 0.0)) continue;
+        m.radiation_damping(i, j) = damping_at(std::sqrt(wi * wj))(i, j);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i + 1; j < 3; ++j) {
+        const double bound = 0.999 * std::sqrt(std::max(0.0, m.radiation_damping(i, i) * m.radiation_damping(j, j)));
+        m.radiation_damping(i, j) = std::clamp(m.radiation_damping(i, j), -bound, bound);
+        m.radiation_damping(j, i) = m.radiation_damping(i, j);
+      }
+    }
+  }
   return m;
 }
 

@@ -536,6 +536,14 @@ ForcesSpec read_forces(const Object& o) {
     f.hydrostatics = read_hydrostatics(
         v->object({"model", "gm_transverse_m", "gm_longitudinal_m", "waterplane_area_m2"}));
   }
+  // Computed from the hull mesh, so by default where there is one.
+  f.radiation_damping.model = f.hydrostatics.model == "mesh" ? "froude_krylov" : "none";
+  if (auto v = o.optional("radiation_damping")) {
+    const Object r = v->object({"model"});
+    f.radiation_damping.model = r["model"].choice({"froude_krylov", "none"});
+    if (f.radiation_damping.model != "none" && f.hydrostatics.model != "mesh")
+      r["model"].fail("\"none\" with linear hydrostatics (froude_krylov is computed from the hull mesh)");
+  }
   if (auto v = o.optional("added_mass")) {
     f.added_mass = read_added_mass(
         v->object({"surge_kg", "sway_kg", "heave_kg", "roll_kg_m2", "pitch_kg_m2", "yaw_kg_m2"}));
@@ -583,6 +591,7 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
   if (r.turning_roll_moment) roll["turning_roll_lever_m"] = r.turning_roll_lever_m;
   j["vertical_damping"] = {{"heave_damping_ratio", f.vertical_damping.heave_damping_ratio},
                            {"pitch_damping_ratio", f.vertical_damping.pitch_damping_ratio}};
+  j["radiation_damping"] = {{"model", f.radiation_damping.model}};
   const HydrostaticsSpec& h = f.hydrostatics;
   Out& hydro = j["hydrostatics"] = {{"model", h.model}};
   if (h.model == "linear") {
@@ -667,7 +676,8 @@ Ship parse_ship_text(std::string_view text, const std::string& source,
   // The forces first: whether the hull may be absent depends on the hydrostatics model.
   if (auto v = o.optional("forces")) {
     ship.forces = read_forces(
-        v->object({"hull", "rudder", "propulsion", "roll_damping", "vertical_damping", "hydrostatics", "added_mass"}));
+        v->object({"hull", "rudder", "propulsion", "roll_damping", "vertical_damping", "radiation_damping", "hydrostatics",
+                   "added_mass"}));
   }
   if (auto v = o.optional("hull")) {
     ship.hull_source = read_hull(v->object({"stl", "offsets", "girth_points", "wigley"}), base_dir);

@@ -179,12 +179,20 @@ struct AddedMassSpec {
   double surge_kg = 0, sway_kg = 0, heave_kg = 0, roll_kg_m2 = 0, pitch_kg_m2 = 0, yaw_kg_m2 = 0;
 };
 
-// Linear heave and pitch damping as fractions of critical, 2 zeta sqrt(C (M + A)) at rest.
-// A double-body (rigid free surface) hull model radiates no waves, so without these its heave
-// and pitch have no damping at all (docs/simulator.md, "Heave and pitch damping").
+// Linear heave and pitch damping as fractions of critical, 2 zeta sqrt(C (M + A)) at rest: a
+// declared extra on top of the computed radiation damping (RadiationDampingSpec), for
+// dissipation the model does not compute (docs/simulator.md, "Heave and pitch damping").
 struct VerticalDampingSpec {
   double heave_damping_ratio = 0.0;
   double pitch_damping_ratio = 0.0;
+};
+
+// Wave-radiation damping of heave, roll and pitch (hydro/radiation_damping.h), computed from the
+// hull mesh at each mode's natural frequency: "froude_krylov" (the Haskind relation with the
+// Froude-Krylov exciting force) or "none". Default: "froude_krylov" for a ship with a hull mesh
+// and body-exact hydrostatics, "none" for one without (docs/radiation-damping.md).
+struct RadiationDampingSpec {
+  std::string model = "froude_krylov";
 };
 
 struct ForcesSpec {
@@ -193,6 +201,7 @@ struct ForcesSpec {
   PropulsionSpec propulsion;
   RollDampingSpec roll_damping;
   VerticalDampingSpec vertical_damping;
+  RadiationDampingSpec radiation_damping;
   HydrostaticsSpec hydrostatics;
   AddedMassSpec added_mass;
 };

@@ -33,6 +33,13 @@ struct SimulationModel {
   double heave_damping_n_s_m = 0.0;
   double roll_damping_n_m_s = 0.0;
   double pitch_damping_n_m_s = 0.0;
+  // The computed wave-radiation damping (forces.radiation_damping, hydro/radiation_damping.h)
+  // in (heave w, roll p, pitch q) about G [N s/m, N s, N m s]: term (i, j) at the frequency
+  // sqrt(omega_i omega_j) of the two modes' natural frequencies; zero with "none".
+  Eigen::Matrix3d radiation_damping = Eigen::Matrix3d::Zero();
+  // Undamped natural frequencies of heave, roll and pitch at rest [rad/s] (spec methods.md):
+  // sqrt(C / (M + A)) with the rest stiffness; 0 where the stiffness is not positive.
+  Eigen::Vector3d natural_frequency_rad_s = Eigen::Vector3d::Zero();
 };
 
 // Throws InputError (naming the ship file) for a ship the simulator cannot run, for example
