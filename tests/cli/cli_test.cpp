@@ -206,6 +206,7 @@ TEST_F(CliTest, RudderOrdersBeyondTheStopAreRefusedOnEveryCommand) {
       {"simulate case.json --out out", "/rudder/turning"},
       {"invert " + kv + " --track track.csv --speed-m-s 1.17 --initial-rudder-deg 50 --out out",
        "--initial-rudder-deg"},
+      {"stability " + kv + " --speed-m-s 1.17 --rudder-deg 36", "--rudder-deg"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);
@@ -235,6 +236,12 @@ TEST_F(CliTest, NonFiniteAndUnboundedFlagsExit2WithoutOutput) {
       {"turning " + kv + " --speed-m-s 1.17 --rudder-deg 20 --time-step-s nan --out out", "--time-step-s"},
       {"hydrostatics " + kv + " --heel-deg nan", "--heel-deg"},
       {"captive " + kv + " --cases cases.csv --max-rudder-deg inf", "--max-rudder-deg"},
+      {"stability " + kv + " --speed-m-s nan", "--speed-m-s"},
+      {"stability " + kv + " --speed-m-s 0", "--speed-m-s"},
+      {"stability " + kv + " --speed-m-s 1.17 --settle-s 0", "--settle-s"},
+      {"stability " + kv + " --speed-m-s 1.17 --settle-s 1e9", "--settle-s"},
+      {"stability " + kv + " --speed-m-s 1.17 --propeller-rps -1", "--propeller-rps"},
+      {"stability " + kv, "--speed"},
   };
   for (const auto& [args, flag] : cases) {
     SCOPED_TRACE(args);
@@ -244,6 +251,31 @@ TEST_F(CliTest, NonFiniteAndUnboundedFlagsExit2WithoutOutput) {
     EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was left";
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
+}
+
+// --- stability
+
+// The KVLCC2 L7 (MMG hull) in its 35 deg turn: a steady condition found, the steady values of
+// a starboard turn, the energy shares of every mode summing to 1. Its straight run: the
+// table in text, and no mode that grows (the MMG KVLCC2 is course-stable at this speed).
+TEST_F(CliTest, StabilityOfTheKvlcc2TurnAndStraightRun) {
+  const Result turn = dissel("stability " + ship("kvlcc2-l7.json") + " --speed-m-s 1.1725 --rudder-deg 35 --json");
+  ASSERT_EQ(turn.exit_code, 0) << turn.err;
+  const Json t = json_of(turn);
+  EXPECT_TRUE(t["converged"].get<bool>());
+  EXPECT_LT(t["largest_scaled_residual"].get<double>(), 1e-9);
+  EXPECT_LT(t["steady"]["yaw_rate_deg_s"].get<double>(), -1.0);  // to starboard
+  EXPECT_GT(t["steady"]["drift_deg"].get<double>(), 5.0);
+  ASSERT_FALSE(t["modes"].empty());
+  for (const auto& m : t["modes"]) {
+    double sum = 0;
+    for (const auto& [k, v] : m["kinetic_energy_share"].items()) sum += v.get<double>();
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+  }
+  const Result straight = dissel("stability " + ship("kvlcc2-l7.json") + " --speed-m-s 1.1725");
+  ASSERT_EQ(straight.exit_code, 0) << straight.err;
+  EXPECT_NE(straight.out.find("mode  eigenvalue [1/s]"), std::string::npos) << straight.out;
+  EXPECT_EQ(straight.out.find("grows"), std::string::npos) << straight.out;
 }
 
 // --- simulate

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, dissel::cli::Action>> actions;
   dissel::cli::register_hydrostatics_commands(app, actions);
   dissel::cli::register_manoeuvre_commands(app, actions);
+  dissel::cli::register_stability_commands(app, actions);
   dissel::cli::register_captive_commands(app, actions);
   dissel::cli::register_simulate_commands(app, actions);
   dissel::cli::register_wave_commands(app, actions);

@@ -36,19 +36,7 @@ static_assert(std::is_same_v<Jet, Jet13>);
 using Vec12 = Eigen::Matrix<double, kNs, 1>;
 using Mat12 = Eigen::Matrix<double, kNs, kNs>;
 
-ModelParameters<Jet> jet_parameters(const ModelParameters<double>& p) {
-  ModelParameters<Jet> q;
-  for (int i = 0; i < ModelParameters<double>::kMaxBlockingTerms; ++i) {
-    q.hull_blocking[i] = Jet(p.hull_blocking[i]);
-    q.rudder_blocking[i] = Jet(p.rudder_blocking[i]);
-  }
-  q.hull_blocking_terms = p.hull_blocking_terms;
-  q.rudder_blocking_terms = p.rudder_blocking_terms;
-  q.slipstream_factor = Jet(p.slipstream_factor);
-  q.hull_cross_flow_drag = Jet(p.hull_cross_flow_drag);
-  q.hull_lift_fraction = Jet(p.hull_lift_fraction);
-  return q;
-}
+ModelParameters<Jet> jet_parameters(const ModelParameters<double>& p) { return parameters_as<Jet>(p); }
 
 // The right-hand side under a prescribed rudder angle, optionally with its Jacobian with
 // respect to kX..kR (A) and the angle (b), exact through ceres::Jet.

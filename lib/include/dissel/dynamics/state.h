@@ -61,6 +61,22 @@ struct ModelParameters {
   T hull_lift_fraction = T(1.0);
 };
 
+// The same constants as another scalar type (a Jet with zero derivatives).
+template <typename T>
+ModelParameters<T> parameters_as(const ModelParameters<double>& p) {
+  ModelParameters<T> q;
+  for (int i = 0; i < ModelParameters<double>::kMaxBlockingTerms; ++i) {
+    q.hull_blocking[i] = T(p.hull_blocking[i]);
+    q.rudder_blocking[i] = T(p.rudder_blocking[i]);
+  }
+  q.hull_blocking_terms = p.hull_blocking_terms;
+  q.rudder_blocking_terms = p.rudder_blocking_terms;
+  q.slipstream_factor = T(p.slipstream_factor);
+  q.hull_cross_flow_drag = T(p.hull_cross_flow_drag);
+  q.hull_lift_fraction = T(p.hull_lift_fraction);
+  return q;
+}
+
 // What the ship is told to do at an instant.
 template <typename T>
 struct Commands {
