@@ -1,5 +1,6 @@
 // dissel stability: the linear modes of a steady straight run or steady turn
 // (dynamics/stability.h, docs/stability.md).
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -53,9 +54,21 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     so.settle_s = *settle_s;
     const StabilityAnalysis a = analyse_stability(model, model.parameters, v, *rudder_deg * kDeg, o->propeller_rps, so);
     const StateVector<double>& x = a.state;
+    // The uncoupled natural frequencies at rest and the computed wave-radiation damping as
+    // fractions of critical, 2 sqrt(C (M + A)) = 2 (M + A) omega.
+    const Matrix6d mass = model.rigid_body_mass + model.added_mass;
+    std::array<double, 3> period{}, ratio{};
+    for (int i = 0; i < 3; ++i) {
+      const double w = model.natural_frequency_rad_s[i];
+      period[std::size_t(i)] = w > 0.0 ? 2.0 * 3.14159265358979323846 / w : 0.0;
+      ratio[std::size_t(i)] = w > 0.0 ? model.radiation_damping(i, i) / (2.0 * mass(2 + i, 2 + i) * w) : 0.0;
+    }
     int growing = 0;
     for (const LinearMode& m : a.modes) growing += m.unstable() ? 1 : 0;
     std::vector<std::string> warnings;
+    if (ship.propellers.empty())
+      warnings.push_back("the ship has no propeller: its speed decays from the approach speed, and the steady "
+                         "condition found is the one it decays to");
     if (!a.converged) warnings.push_back("no steady condition found: " + a.message + "; the modes are those of the last iterate");
     if (growing > 0)
       warnings.push_back(std::to_string(growing) + (growing == 1 ? " mode grows" : " modes grow") +
@@ -89,19 +102,32 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
             {"roll_deg", x(kRoll) / kDeg},
             {"pitch_deg", x(kPitch) / kDeg},
             {"sinkage_m", model.rest_cog_z_m - x(kZ)}}},
+          {"natural_period_s", {{"heave", period[0]}, {"roll", period[1]}, {"pitch", period[2]}}},
+          {"radiation_damping_model", ship.forces.radiation_damping.model},
+          {"radiation_damping_ratio", {{"heave", ratio[0]}, {"roll", ratio[1]}, {"pitch", ratio[2]}}},
+          {"radiation_damping",
+           {{"order", {"heave", "roll", "pitch"}},
+            {"units", "N s/m, N s, N m s (heave-heave, heave-roll or heave-pitch, roll-roll, ...), about G"},
+            {"matrix", {{model.radiation_damping(0, 0), model.radiation_damping(0, 1), model.radiation_damping(0, 2)},
+                        {model.radiation_damping(1, 0), model.radiation_damping(1, 1), model.radiation_damping(1, 2)},
+                        {model.radiation_damping(2, 0), model.radiation_damping(2, 1), model.radiation_damping(2, 2)}}}}},
           {"modes", modes},
           {"warnings", warnings}};
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << "Linear stability of " << ship.name << ", rudder " << *rudder_deg << " deg held, approach "
                 << v << " m/s, propeller " << std::setprecision(4) << a.propeller_rps << " rps"
-                << (a.propeller_rps_solved ? " (self-propulsion)" : "") << "\n";
+                << (a.propeller_rps_solved && !ship.propellers.empty() ? " (self-propulsion)" : "") << "\n";
       std::cout << std::fixed << std::setprecision(3) << "  steady condition: u " << x(kU) << " m/s, v " << x(kV)
                 << " m/s, yaw rate " << x(kR) / kDeg << " deg/s, drift " << drift_angle(x) / kDeg << " deg, roll "
                 << x(kRoll) / kDeg << " deg (starboard down +), pitch " << x(kPitch) / kDeg
                 << " deg (bow down +), sinkage " << model.rest_cog_z_m - x(kZ) << " m\n";
       std::cout << std::defaultfloat << std::setprecision(3) << "  (Newton: " << a.newton_iterations
                 << " iterations, largest scaled residual " << a.residual << ")\n";
+      std::cout << std::fixed << std::setprecision(2) << "  uncoupled natural periods at rest: heave " << period[0]
+                << " s, roll " << period[1] << " s, pitch " << period[2] << " s; wave-radiation damping ("
+                << ship.forces.radiation_damping.model << "), fraction of critical: heave " << std::setprecision(4)
+                << ratio[0] << ", roll " << ratio[1] << ", pitch " << ratio[2] << "\n";
       std::cout << "  mode  eigenvalue [1/s]           period [s]  damping ratio   kinetic energy [%]: surge sway heave roll pitch yaw\n";
       int i = 0;
       for (const LinearMode& m : a.modes) {
