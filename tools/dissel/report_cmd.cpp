@@ -25,6 +25,7 @@
 #include <system_error>
 #include <vector>
 
+#include "dissel/core/interpolation.h"
 #include "captive_common.h"
 #include "commands.h"
 #include "dissel/calibration/campaign.h"
@@ -587,14 +588,6 @@ InverseInput inverse_input(const ReportInverse& c, const SimulationModel& model,
   return in;
 }
 
-double interpolate(const std::vector<double>& t, const std::vector<double>& v, double x) {
-  if (x <= t.front()) return v.front();
-  if (x >= t.back()) return v.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), x);
-  const std::size_t i = std::size_t(it - t.begin());
-  const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
-  return (1 - w) * v[i - 1] + w * v[i];
-}
 
 Json run_inverse(const ReportInverse& c, const InverseInput& in, const SimulationModel& model, const fs::path& staging) {
   InverseOptions io;
@@ -639,7 +632,7 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
     Json kj = {{"time_s", r.knot_time_s[k]}, {"rudder_deg", r.rudder_rad[k] / kDeg}, {"lo_deg", finite(r.rudder_lo_rad[k] / kDeg)},
                {"hi_deg", finite(r.rudder_hi_rad[k] / kDeg)}};
     if (!in.ref_time_s.empty()) {
-      const double ref = interpolate(in.ref_time_s, in.ref_deg, r.knot_time_s[k]);
+      const double ref = interpolate_held(in.ref_time_s, in.ref_deg, r.knot_time_s[k]);
       kj["reference_deg"] = ref;
       const double e = r.rudder_rad[k] / kDeg - ref;
       const bool in_band = ref >= r.rudder_lo_rad[k] / kDeg && ref <= r.rudder_hi_rad[k] / kDeg;

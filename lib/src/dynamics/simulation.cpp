@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dissel/core/error.h"
+#include "dissel/core/interpolation.h"
 #include "dissel/dynamics/integrators.h"
 
 namespace dissel {
@@ -39,12 +40,7 @@ TabulatedRudder::TabulatedRudder(std::vector<double> time_s, std::vector<double>
     : t_(std::move(time_s)), a_(std::move(angle_rad)) {}
 
 double TabulatedRudder::order_rad(double t, const StateVector<double>&) const {
-  if (t <= t_.front()) return a_.front();
-  if (t >= t_.back()) return a_.back();
-  const auto it = std::upper_bound(t_.begin(), t_.end(), t);
-  const std::size_t i = std::size_t(it - t_.begin());
-  const double s = (t - t_[i - 1]) / (t_[i] - t_[i - 1]);
-  return a_[i - 1] + s * (a_[i] - a_[i - 1]);
+  return interpolate_held(t_, a_, t);
 }
 
 double TabulatedRudder::next_break_s(double t) const {

@@ -20,6 +20,7 @@
 #include <type_traits>
 
 #include "dissel/core/error.h"
+#include "dissel/core/interpolation.h"
 #include "dissel/dynamics/rhs.h"
 #include "dissel/dynamics/simulation.h"
 #include "dissel/io/text.h"
@@ -549,14 +550,6 @@ std::vector<double> quasi_steady_history(Rhs& rhs, const Track& track, const Qua
   return out;
 }
 
-double interpolate_at(const std::vector<double>& t, const std::vector<double>& v, double x) {
-  if (x <= t.front()) return v.front();
-  if (x >= t.back()) return v.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), x);
-  const std::size_t i = std::size_t(it - t.begin());
-  const double s = (x - t[i - 1]) / (t[i] - t[i - 1]);
-  return v[i - 1] + s * (v[i] - v[i - 1]);
-}
 
 // Rate-limits a knot sequence in place (forward then backward pass) after clamping.
 void enforce_limits(std::vector<double>& a, double max_angle, double max_step) {
@@ -978,7 +971,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
   std::vector<bool> qs_saturated;
   const std::vector<double> qs = quasi_steady_history(rhs, track, q, s.max_angle, &qs_saturated);
   knots.angle_rad.resize(std::size_t(nk));
-  for (int k = 0; k < nk; ++k) knots.angle_rad[std::size_t(k)] = interpolate_at(track.time_s, qs, t0 + k * spacing);
+  for (int k = 0; k < nk; ++k) knots.angle_rad[std::size_t(k)] = interpolate_held(track.time_s, qs, t0 + k * spacing);
   enforce_limits(knots.angle_rad, s.max_angle, s.max_rate * spacing);
 
   auto state_from_track = [&](std::size_t i) {
@@ -1006,7 +999,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       const QuasiSteadyTrack qr = smooth_track(track, xs, ys, window);
       const std::vector<double> d = quasi_steady_history(rhs, track, qr, s.max_angle, nullptr);
       for (int k = 0; k < nk; ++k) {
-        const double v = interpolate_at(track.time_s, d, t0 + k * spacing);
+        const double v = interpolate_held(track.time_s, d, t0 + k * spacing);
         sum[std::size_t(k)] += v, sum2[std::size_t(k)] += v * v;
       }
     }
@@ -1021,7 +1014,7 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     // except for the bound that the solve already respects.
     for (int k = 0; k < nk; ++k)
       knots.angle_rad[std::size_t(k)] =
-          std::clamp(interpolate_at(track.time_s, qs, t0 + k * spacing), -s.max_angle, s.max_angle);
+          std::clamp(interpolate_held(track.time_s, qs, t0 + k * spacing), -s.max_angle, s.max_angle);
     // One shooting is this method's re-simulation itself.
     out.rms_single_shooting_m = fill_resimulation(model, params, track, s, {Restart{0, state_from_track(0)}}, knots, out);
   } else {

@@ -904,7 +904,7 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
   }
   if (!d.wave_froude.empty()) {
     const T froude = speed / T(std::sqrt(d.gravity_m_s2 * d.length_m));
-    const T cw = interpolate(d.wave_froude, d.wave_cw, froude);
+    const T cw = interpolate_extended(d.wave_froude, d.wave_cw, froude);
     resistance.force.x() -= T(0.5 * rho * d.rest_wetted_area_m2) * cw * u * speed;
   }
   out += resistance;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dissel/core/frames.h"
+#include "dissel/core/interpolation.h"
 #include "dissel/dynamics/state.h"
 
 namespace dissel {
@@ -36,15 +37,5 @@ KinematicState<T> kinematic_state(const StateVector<T>& x) {
   return k;
 }
 
-// Linear interpolation in a table (x strictly increasing, at least two points), extended
-// linearly beyond its ends (an open-water K_T keeps falling past the last advance ratio).
-template <typename T>
-T interpolate(const std::vector<double>& xs, const std::vector<double>& ys, const T& x) {
-  const double xv = value_of(x);
-  std::size_t i = 1;
-  while (i + 1 < xs.size() && xs[i] < xv) ++i;
-  const T s = (x - T(xs[i - 1])) / T(xs[i] - xs[i - 1]);
-  return T(ys[i - 1]) + s * T(ys[i] - ys[i - 1]);
-}
 
 }  // namespace dissel

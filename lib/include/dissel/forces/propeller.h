@@ -45,7 +45,7 @@ struct PropellerOutput {
 
 template <typename T>
 T thrust_coefficient(const Propeller& p, const T& advance_ratio) {
-  if (p.open_water) return interpolate(p.open_water->advance_ratio, p.open_water->thrust_coefficient, advance_ratio);
+  if (p.open_water) return interpolate_extended(p.open_water->advance_ratio, p.open_water->thrust_coefficient, advance_ratio);
   return T(p.thrust_coefficient.value_or(0.0));
 }
 
