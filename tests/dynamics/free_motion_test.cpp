@@ -8,6 +8,7 @@
 #include "dissel/dynamics/simulation.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/io/ship_file.h"
+#include "support/floating_wigley.h"
 #include "support/test_util.h"
 
 namespace dissel {
@@ -123,12 +124,7 @@ std::vector<double> peaks(const SimulationResult& r, int index, double rest) {
 // A declared fraction of critical damping zeta gives the logarithmic decrement of a linear
 // oscillator, ln(x_n / x_n+1) = 2 pi zeta / sqrt(1 - zeta^2), and the damped period.
 TEST(FreeMotion, DampingRatiosGiveTheirLogarithmicDecrement) {
-  Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
-  ship.rudders.clear();
-  ship.forces = ForcesSpec{};
-  ship.forces.radiation_damping.model = "none";  // the declared ratios alone
-  ship.forces.vertical_damping.heave_damping_ratio = 0.1;
-  ship.forces.roll_damping.linear_damping_ratio = 0.05;
+  const Ship ship = test::floating_wigley(0.1, 0.05);  // the declared ratios alone
   const SimulationModel m = build_simulation_model(ship);
   const double lpp = ship.particulars.length_pp_m;
   const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, m.mass_kg, m.cog_hull_m, 0.5 * lpp, lpp, "wigley");

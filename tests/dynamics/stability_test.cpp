@@ -17,6 +17,7 @@
 #include "dissel/dynamics/simulation.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/io/ship_file.h"
+#include "support/floating_wigley.h"
 #include "support/test_util.h"
 
 namespace dissel {
@@ -32,11 +33,7 @@ const LinearMode& mode_mostly(const StabilityAnalysis& a, int motion) {
 }
 
 TEST(Stability, FloatingWigleyHasTheHydrostaticPeriodsAndTheDeclaredDamping) {
-  Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
-  ship.forces = ForcesSpec{};  // no hull force
-  ship.forces.radiation_damping.model = "none";
-  ship.forces.vertical_damping.heave_damping_ratio = 0.1;
-  ship.forces.roll_damping.linear_damping_ratio = 0.05;
+  const Ship ship = test::floating_wigley(0.1, 0.05);
   const SimulationModel m = build_simulation_model(ship);
   const double lpp = ship.particulars.length_pp_m;
   const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, m.mass_kg, m.cog_hull_m, 0.5 * lpp, lpp, "wigley");
