@@ -92,6 +92,25 @@ TEST(RadiationDamping, RollDoesNotCoupleWithHeaveOrPitchOnTheSymmetric5514) {
   EXPECT_GT(std::abs(m(0, 2)), 1e-3 * std::sqrt(m(0, 0) * m(2, 2)));
 }
 
+// The automatic heading count (ceil(2 k R) + 32) is converged: 1024 headings give the same
+// matrix to round-off, up to three times the 5514's heave natural frequency.
+TEST(RadiationDamping, TheAutomaticHeadingRuleIsConverged) {
+  const Ship ship = test::load_hull_test_ship("5514.json");
+  const double lpp = ship.particulars.length_pp_m;
+  const Placement<double> rest = placement_at_draft<double>(ship.particulars.draft_m, 0.0, 0.0, 0.5 * lpp);
+  RadiationDampingOptions fine;
+  fine.headings = 1024;
+  for (double omega : {0.4, 0.7, 2.1}) {
+    const Eigen::Matrix3d a = radiation_damping_froude_krylov(ship.hull, rest, ship.centre_of_gravity_m, ship.water, omega);
+    const Eigen::Matrix3d b =
+        radiation_damping_froude_krylov(ship.hull, rest, ship.centre_of_gravity_m, ship.water, omega, fine);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        EXPECT_LE(std::abs(a(i, j) - b(i, j)), 1e-9 * std::sqrt(b(i, i) * b(j, j)))
+            << "omega " << omega << ", term " << i << j;
+  }
+}
+
 TEST(RadiationDamping, RefusesAFrequencyThatIsNotPositive) {
   const Barge b;
   for (double omega : {0.0, -1.0, std::nan("")}) {

@@ -1,5 +1,6 @@
 #include "dissel/hydro/radiation_damping.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -16,8 +17,8 @@ Eigen::Matrix3d radiation_damping_froude_krylov(const TriangleMesh& hull, const 
                                                 double omega_rad_s, const RadiationDampingOptions& options) {
   if (!(omega_rad_s > 0.0) || !std::isfinite(omega_rad_s))
     throw InputError("radiation damping", "omega_rad_s", "a positive, finite frequency", std::to_string(omega_rad_s));
-  if (options.headings < 8)
-    throw InputError("radiation damping", "headings", "at least 8", std::to_string(options.headings));
+  if (options.headings != 0 && options.headings < 8)
+    throw InputError("radiation damping", "headings", "0 (automatic) or at least 8", std::to_string(options.headings));
   const WettedSurface wet = clip_below_plane(hull, rest);
   if (wet.facets.empty()) throw InputError("radiation damping", "hull", "a hull wetted at rest", "none below the water");
   const double rho = water.density_kg_m3, g = water.gravity_m_s2;
@@ -44,8 +45,17 @@ Eigen::Matrix3d radiation_damping_froude_krylov(const TriangleMesh& hull, const 
   }
 
   // B_ij = k omega / (4 pi rho g^2) int Re(X_i conj(X_j)) dbeta, X = rho g sum e^{-i k (x cos + y sin)} w.
+  // The phase is taken about the pieces' mean horizontal position, which changes no |X|.
+  double cx = 0.0, cy = 0.0;
+  for (const Piece& p : pieces) cx += p.x, cy += p.y;
+  cx /= double(pieces.size()), cy /= double(pieces.size());
+  double reach = 0.0;
+  for (Piece& p : pieces) {
+    p.x -= cx, p.y -= cy;
+    reach = std::max(reach, std::hypot(p.x, p.y));
+  }
+  const int n = options.headings > 0 ? options.headings : int(std::ceil(2.0 * k * reach)) + 32;
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  const int n = options.headings;
   for (int h = 0; h < n; ++h) {
     const double beta = 2.0 * std::numbers::pi * h / n;
     const double cb = std::cos(beta), sb = std::sin(beta);

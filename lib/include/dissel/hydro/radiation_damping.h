@@ -25,7 +25,12 @@
 namespace dissel {
 
 struct RadiationDampingOptions {
-  int headings = 144;  // trapezoidal nodes on [0, 2 pi): spectrally accurate for a periodic integrand
+  // Trapezoidal nodes on [0, 2 pi). 0: chosen from the frequency, ceil(2 k R) + 32 with R the
+  // largest horizontal distance of a wetted piece from the waterplane's centroid. |X(beta)|^2
+  // holds harmonics of beta up to about 2 k R (Jacobi-Anger: J_m(2 k R) falls faster than
+  // exponentially for m > 2 k R), and the trapezoidal rule integrates exactly every harmonic
+  // below its node count, so the rule is converged to round-off.
+  int headings = 0;
 };
 
 // The 3 x 3 damping matrix [N s/m, N s, N m s] in (heave w, roll p, pitch q) about `centre_hull`
