@@ -12,17 +12,21 @@
 
 namespace dissel::cli {
 
-void add_common(CLI::App* sub, CommonOptions& o, bool speed_required, const std::string& file_name,
-                const std::string& file_help) {
-  sub->add_option(file_name, o.ship_path, file_help)->required();
+void add_speed_options(CLI::App* sub, CommonOptions& o, bool required) {
   auto* kn = sub->add_option("--speed-kn", o.speed_kn, "Approach speed [kn]");
   auto* ms = sub->add_option("--speed-m-s", o.speed_m_s, "Approach speed [m/s]");
   kn->excludes(ms);
   ms->excludes(kn);
-  if (speed_required)
+  if (required)
     sub->callback([kn, ms]() {
       if (kn->count() + ms->count() == 0) throw CLI::RequiredError("--speed-kn or --speed-m-s");
     });
+}
+
+void add_common(CLI::App* sub, CommonOptions& o, bool speed_required, const std::string& file_name,
+                const std::string& file_help) {
+  sub->add_option(file_name, o.ship_path, file_help)->required();
+  add_speed_options(sub, o, speed_required);
   sub->add_option("--propeller-rps", o.propeller_rps,
                   "Propeller rate [1/s] (default: self-propulsion at the approach speed)");
   sub->add_option("--duration-s", o.duration_s, "Duration after the execute [s]");

@@ -31,6 +31,9 @@ void add_common(CLI::App* sub, CommonOptions& o, bool speed_required,
                 const std::string& file_name = "SHIP",
                 const std::string& file_help = "Ship file (JSON)");
 
+// --speed-kn and --speed-m-s, one excluding the other; with `required`, one of them is.
+void add_speed_options(CLI::App* sub, CommonOptions& o, bool required);
+
 // The approach speed from --speed-m-s or --speed-kn, in m/s; InputError unless positive.
 double speed_m_s(const CommonOptions& o);
 

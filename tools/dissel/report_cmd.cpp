@@ -25,11 +25,11 @@
 #include <system_error>
 #include <vector>
 
-#include "dissel/core/interpolation.h"
 #include "captive_common.h"
 #include "commands.h"
 #include "dissel/calibration/campaign.h"
 #include "dissel/core/error.h"
+#include "dissel/core/interpolation.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/inverse/inverse.h"
 #include "dissel/io/atomic_file.h"
@@ -587,7 +587,6 @@ InverseInput inverse_input(const ReportInverse& c, const SimulationModel& model,
   in.description = d.str();
   return in;
 }
-
 
 Json run_inverse(const ReportInverse& c, const InverseInput& in, const SimulationModel& model, const fs::path& staging) {
   InverseOptions io;

@@ -27,13 +27,7 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
   auto rudder_deg = std::make_shared<double>(0.0);
   auto settle_s = std::make_shared<double>(StabilityOptions{}.settle_s);
   sub->add_option("SHIP", o->ship_path, "Ship file (JSON)")->required();
-  auto* kn = sub->add_option("--speed-kn", o->speed_kn, "Approach speed [kn]");
-  auto* ms = sub->add_option("--speed-m-s", o->speed_m_s, "Approach speed [m/s]");
-  kn->excludes(ms);
-  ms->excludes(kn);
-  sub->callback([kn, ms]() {
-    if (kn->count() + ms->count() == 0) throw CLI::RequiredError("--speed-kn or --speed-m-s");
-  });
+  add_speed_options(sub, *o, true);
   sub->add_option("--rudder-deg", *rudder_deg, "Rudder angle held [deg], positive turns to starboard (default 0)");
   sub->add_option("--propeller-rps", o->propeller_rps,
                   "Propeller rate [1/s] (default: self-propulsion at the approach speed)");

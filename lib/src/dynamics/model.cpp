@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 
 #include "dissel/core/error.h"
 #include "dissel/geometry/hydrostatics.h"
@@ -82,11 +81,10 @@ SimulationModel build_simulation_model(const Ship& ship) {
   const Matrix6d total_mass = m.rigid_body_mass + m.added_mass;
   auto critical = [](double stiffness, double mass) { return stiffness > 0.0 ? 2.0 * std::sqrt(stiffness * mass) : 0.0; };
   const double weight = ship.mass_kg * ship.water.gravity_m_s2;
-  m.heave_damping_n_s_m =
-      ship.forces.vertical_damping.heave_damping_ratio * critical(rho_g * waterplane_m2, total_mass(2, 2));
-  m.roll_damping_n_m_s = ship.forces.roll_damping.linear_n_m_s +
-                         ship.forces.roll_damping.linear_damping_ratio * critical(weight * gm_t, total_mass(3, 3));
-  m.pitch_damping_n_m_s =
+  m.linear_damping.diagonal() << ship.forces.vertical_damping.heave_damping_ratio *
+                                      critical(rho_g * waterplane_m2, total_mass(2, 2)),
+      ship.forces.roll_damping.linear_n_m_s +
+          ship.forces.roll_damping.linear_damping_ratio * critical(weight * gm_t, total_mass(3, 3)),
       ship.forces.vertical_damping.pitch_damping_ratio * critical(weight * gm_l, total_mass(4, 4));
 
   // Natural frequencies (spec methods.md), and the wave-radiation damping at them.
@@ -99,18 +97,12 @@ SimulationModel build_simulation_model(const Ship& ship) {
     // Term (i, j) at sqrt(omega_i omega_j); an off-diagonal term is held within
     // sqrt(B_ii B_jj), which it meets at a common frequency (Cauchy-Schwarz), so that the
     // matrix stays positive semi-definite and the damping never feeds energy in.
-    std::map<double, Eigen::Matrix3d> at;
-    auto damping_at = [&](double omega) {
-      auto it = at.find(omega);
-      if (it == at.end()) it = at.emplace(omega, radiation_damping_froude_krylov(ship.hull, rest, m.cog_hull_m,
-                                                                                ship.water, omega)).first;
-      return it->second;
-    };
     for (int i = 0; i < 3; ++i) {
       for (int j = i; j < 3; ++j) {
         const double wi = m.natural_frequency_rad_s[i], wj = m.natural_frequency_rad_s[j];
         if (!(wi > 0.0 && wj > 0.0)) continue;
-        m.radiation_damping(i, j) = damping_at(std::sqrt(wi * wj))(i, j);
+        m.radiation_damping(i, j) =
+            radiation_damping_froude_krylov(ship.hull, rest, m.cog_hull_m, ship.water, std::sqrt(wi * wj))(i, j);
       }
     }
     for (int i = 0; i < 3; ++i) {
@@ -120,6 +112,7 @@ SimulationModel build_simulation_model(const Ship& ship) {
         m.radiation_damping(j, i) = m.radiation_damping(i, j);
       }
     }
+    m.linear_damping += m.radiation_damping;
   }
   return m;
 }

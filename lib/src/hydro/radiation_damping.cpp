@@ -29,7 +29,7 @@ Eigen::Matrix3d radiation_damping_froude_krylov(const TriangleMesh& hull, const 
   // its moment about the centre -p (r - c) x n dA. One point per piece: the pieces are small
   // against the wavelength at a ship's natural periods (docs/radiation-damping.md).
   struct Piece {
-    double x, y, decay;
+    double x, y;
     Eigen::Vector3d weight;  // -(n_z, ((r - c) x n)_x, ((r - c) x n)_y) A e^{k z}
   };
   std::vector<Piece> pieces;
@@ -39,8 +39,7 @@ Eigen::Matrix3d radiation_damping_froude_krylov(const TriangleMesh& hull, const 
     const Eigen::Vector3d m = (f.centroid_m - centre_hull).cross(f.normal);
     Piece p;
     p.x = e.x(), p.y = e.y();
-    p.decay = std::exp(k * std::min(e.z(), 0.0));
-    p.weight = -f.area_m2 * p.decay * Eigen::Vector3d(f.normal.z(), m.x(), m.y());
+    p.weight = -f.area_m2 * std::exp(k * std::min(e.z(), 0.0)) * Eigen::Vector3d(f.normal.z(), m.x(), m.y());
     pieces.push_back(p);
   }
 

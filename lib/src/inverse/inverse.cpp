@@ -37,8 +37,6 @@ static_assert(std::is_same_v<Jet, Jet13>);
 using Vec12 = Eigen::Matrix<double, kNs, 1>;
 using Mat12 = Eigen::Matrix<double, kNs, kNs>;
 
-ModelParameters<Jet> jet_parameters(const ModelParameters<double>& p) { return parameters_as<Jet>(p); }
-
 // The right-hand side under a prescribed rudder angle, optionally with its Jacobian with
 // respect to kX..kR (A) and the angle (b), exact through ceres::Jet.
 struct Rhs {
@@ -50,7 +48,7 @@ struct Rhs {
   RhsWorkspace<Jet> ws_jet;
 
   Rhs(const SimulationModel& m, const ModelParameters<double>& p, double n)
-      : model(m), params(p), params_jet(jet_parameters(p)), rps(n) {}
+      : model(m), params(p), params_jet(parameters_as<Jet>(p)), rps(n) {}
 
   Vec12 value(const StateVector<double>& x, double delta) {
     Commands<double> c;
@@ -549,7 +547,6 @@ std::vector<double> quasi_steady_history(Rhs& rhs, const Track& track, const Qua
   }
   return out;
 }
-
 
 // Rate-limits a knot sequence in place (forward then backward pass) after clamping.
 void enforce_limits(std::vector<double>& a, double max_angle, double max_step) {

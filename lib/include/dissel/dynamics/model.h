@@ -28,11 +28,11 @@ struct SimulationModel {
   double rest_heel_rad = 0.0;
   double rest_trim_rad = 0.0;
   double rest_volume_m3 = 0.0;
-  // Linear damping in heave [N s/m], roll [N m s] and pitch [N m s]: the declared b1 plus the
-  // declared fractions of critical damping, evaluated at rest (ship.h).
-  double heave_damping_n_s_m = 0.0;
-  double roll_damping_n_m_s = 0.0;
-  double pitch_damping_n_m_s = 0.0;
+  // The linear damping of (heave w, roll p, pitch q) about G [N s/m, N s, N m s] that the
+  // right-hand side applies as -linear_damping (w, p, q): on the diagonal the declared terms
+  // (roll b1 plus the declared fractions of critical damping, evaluated at rest; ship.h), plus
+  // radiation_damping.
+  Eigen::Matrix3d linear_damping = Eigen::Matrix3d::Zero();
   // The computed wave-radiation damping (forces.radiation_damping, hydro/radiation_damping.h)
   // in (heave w, roll p, pitch q) about G [N s/m, N s, N m s]: term (i, j) at the frequency
   // sqrt(omega_i omega_j) of the two modes' natural frequencies; zero with "none".

@@ -144,17 +144,15 @@ StateVector<T> state_derivative(const SimulationModel& model, const ModelParamet
   Wrench<T> damping;
   const RollDampingSpec& rd = ship.forces.roll_damping;
   const T p = x(kP);
-  damping.moment.x() = -T(model.roll_damping_n_m_s) * p - T(rd.quadratic_n_m_s2) * p * abs(p);
-  damping.force.z() = -T(model.heave_damping_n_s_m) * x(kW);
-  damping.moment.y() = -T(model.pitch_damping_n_m_s) * x(kQ);
-  // The computed wave-radiation damping in (heave, roll, pitch), about G.
-  const Eigen::Matrix3d& b = model.radiation_damping;
-  const Vector3<T> vertical(x(kW), x(kP), x(kQ));
+  // Linear in (heave, roll, pitch) about G, declared and computed (model.h), and quadratic in roll.
+  const Eigen::Matrix3d& b = model.linear_damping;
+  const Vector3<T> vertical(x(kW), p, x(kQ));
   for (int j = 0; j < 3; ++j) {
     damping.force.z() -= T(b(0, j)) * vertical[j];
     damping.moment.x() -= T(b(1, j)) * vertical[j];
     damping.moment.y() -= T(b(2, j)) * vertical[j];
   }
+  damping.moment.x() -= T(rd.quadratic_n_m_s2) * p * abs(p);
   if (rd.turning_roll_moment) {
     // [25] C_c1 = m R1 V dtheta*/dt, with dtheta*/dt taken as the yaw rate (steady turn).
     damping.moment.x() += T(model.mass_kg * rd.turning_roll_lever_m) * k.speed * x(kR);

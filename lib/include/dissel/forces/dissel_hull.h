@@ -30,6 +30,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "dissel/core/interpolation.h"
 #include "dissel/core/ship.h"
 #include "dissel/dynamics/state.h"
 #include "dissel/forces/cross_flow.h"

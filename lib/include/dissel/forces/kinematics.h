@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "dissel/core/frames.h"
-#include "dissel/core/interpolation.h"
 #include "dissel/dynamics/state.h"
 
 namespace dissel {
@@ -36,6 +35,5 @@ KinematicState<T> kinematic_state(const StateVector<T>& x) {
   k.roll = x(kRoll);
   return k;
 }
-
 
 }  // namespace dissel

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dissel/core/interpolation.h"
 #include "dissel/core/ship.h"
 #include "dissel/forces/kinematics.h"
 
