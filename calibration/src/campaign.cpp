@@ -688,7 +688,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
 
   if (auto v = top.optional("optimizer")) {
     const JsonObject o = v->object({"global", "global_evaluations", "local", "local_evaluations", "multistart", "seed",
-                                    "xtol_rel", "threads"});
+                                    "xtol_rel", "threads", "accept_budget_exhausted"});
     if (auto g = o.optional("global")) c.fit.global_algorithm = g->choice({"none", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES"});
     if (auto g = o.optional("global_evaluations")) c.fit.global_evaluations = g->integer(1, 1000000, "an evaluation budget");
     if (auto g = o.optional("local")) c.fit.local_algorithm = g->choice({"LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA", "LD_SLSQP", "LD_LBFGS"});
@@ -697,6 +697,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
     if (auto g = o.optional("seed")) c.fit.seed = std::uint64_t(g->integer(0, 2147483647, "a seed"));
     if (auto g = o.optional("xtol_rel")) c.fit.xtol_rel = g->in_range(0.0, 0.1, "a relative tolerance in (0, 0.1]");
     if (auto g = o.optional("threads")) c.threads = g->integer(0, 1024, "a thread count (0: every core)");
+    if (auto g = o.optional("accept_budget_exhausted")) c.fit.accept_budget_exhausted = g->boolean("true or false");
   }
   if (auto v = top.optional("statistics")) {
     const JsonObject o = v->object({"interval_basis", "cross_validation", "cross_validation_evaluations", "jacobian_step",
@@ -987,6 +988,8 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["rudder_model"] = c.ship.forces.rudder.model;
   j["status"] = r.status;
   j["message"] = r.message;
+  j["warnings"] = r.warnings;
+  j["accept_budget_exhausted"] = c.fit.accept_budget_exhausted;
   j["optimizer"] = {{"global", c.fit.global_algorithm}, {"global_evaluations", c.fit.global_evaluations},
                     {"local", c.fit.local_algorithm}, {"local_evaluations", c.fit.local_evaluations},
                     {"multistart", c.fit.multistart}, {"seed", c.fit.seed}, {"threads", c.threads}};
@@ -1080,8 +1083,9 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   for (const StageResult& s : r.stages) {
     nlohmann::json th = nlohmann::json::array();
     for (double v : s.theta) th.push_back(number_or_null(v));
-    stages.push_back({{"stage", s.stage}, {"algorithm", s.algorithm}, {"evaluations", s.evaluations},
-                      {"chi2", number_or_null(s.objective)}, {"theta", th}, {"outcome", s.outcome}});
+    stages.push_back({{"stage", s.stage}, {"label", s.label}, {"algorithm", s.algorithm}, {"evaluations", s.evaluations},
+                      {"chi2", number_or_null(s.objective)}, {"theta", th}, {"outcome", s.outcome},
+                      {"converged", s.stage == "global" ? nlohmann::json(nullptr) : nlohmann::json(s.converged)}});
   }
   j["stages"] = stages;
   j["evaluations"] = {{"model", r.evaluations}, {"from_checkpoint", r.cached_evaluations}, {"failed", r.failed_evaluations},

@@ -364,10 +364,14 @@ StageResult run_stage(Evaluator& evaluator, const Problem& problem, const FitOpt
   double f = 0.0;
   StageResult r;
   r.stage = stage;
+  r.label = stage;
   r.algorithm = algorithm;
   r.start = x;
   try {
-    r.outcome = result_name(opt.optimize(x, f));
+    const nlopt::result code = opt.optimize(x, f);
+    r.outcome = result_name(code);
+    r.converged = stage != "global" && (code == nlopt::SUCCESS || code == nlopt::STOPVAL_REACHED ||
+                                        code == nlopt::FTOL_REACHED || code == nlopt::XTOL_REACHED);
   } catch (const nlopt::roundoff_limited&) {
     r.outcome = "roundoff limited";
   } catch (const std::exception& e) {
@@ -728,6 +732,7 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   }
   std::vector<double> best = start;
   double best_f = r.objective_start_offsets;  // what the stages minimise (offsets eliminated)
+  std::optional<std::size_t> best_stage;       // index into r.stages of the stage that found it
   for (std::size_t k = 0; k < starts.size(); ++k) {
     StageResult l = run_stage(ev, problem, o, all, "local " + std::to_string(k + 1) + "/" + std::to_string(starts.size()),
                               o.local_algorithm, starts[k], o.local_evaluations, o.seed + k + 1);
@@ -735,13 +740,15 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
     if (l.objective < best_f) {
       best_f = l.objective;
       best = l.theta;
+      best_stage = r.stages.size();
     }
     r.stages.push_back(std::move(l));
   }
-  for (const StageResult& s : r.stages)
-    if (s.stage == "global" && s.objective < best_f) {
-      best_f = s.objective;
-      best = s.theta;
+  for (std::size_t k = 0; k < r.stages.size(); ++k)
+    if (r.stages[k].stage == "global" && r.stages[k].objective < best_f) {
+      best_f = r.stages[k].objective;
+      best = r.stages[k].theta;
+      best_stage = k;
     }
   r.theta = best;
   r.fit_prediction = ev.evaluate(best);
@@ -922,7 +929,35 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
       r.cross_validation.push_back(std::move(cv));
     }
   }
-  r.status = "converged";
+  // The status says what the optimiser did (FitResult::status): "converged" only where the
+  // stage that found the optimum, and every refit, met its tolerance.
+  std::vector<std::string> budget, other;
+  auto judge = [&](const StageResult& s, const std::string& what) {
+    if (s.converged) return;
+    (s.outcome == "evaluation budget used" ? budget : other)
+        .push_back(what + " (" + s.label + ", " + s.algorithm + ", " + std::to_string(s.evaluations) + " evaluations: " + s.outcome + ")");
+  };
+  if (best_stage) {
+    const StageResult& s = r.stages[*best_stage];
+    judge(s, s.stage == "global" ? "the optimum is the global stage's, which no local stage improved and which has no "
+                                   "tolerance"
+                                 : "the local stage that found the optimum");
+  } else {
+    // No stage improved on the start: it is the optimum as far as the stages saw, converged
+    // if a local stage met its tolerance about it, and judged by the first local stage if none did.
+    const StageResult* judged = nullptr;
+    for (const StageResult& s : r.stages)
+      if (s.stage == "local" && (judged == nullptr || (s.converged && !judged->converged))) judged = &s;
+    if (judged != nullptr) judge(*judged, "no stage improved on the start, and the local stage");
+  }
+  for (const StageResult& s : r.stages)
+    if (s.stage == "cross-validation") judge(s, "the leave-one-out refit");
+  r.status = other.empty() ? (budget.empty() ? "converged" : "budget_exhausted") : "not_converged";
+  for (const std::string& b : budget)
+    r.warnings.push_back(b + ": the evaluation budget ran out before the tolerance (xtol_rel " + format_number(o.xtol_rel) +
+                         ") was met; raise it (optimizer.local_evaluations, statistics.cross_validation_evaluations)" +
+                         (o.accept_budget_exhausted ? " (the campaign accepts this)" : ""));
+  for (const std::string& b : other) r.warnings.push_back(b + ": stopped before its tolerance was met");
   if (ev.failed() > 0)
     r.message = std::to_string(ev.failed()) + " evaluations failed and were penalised; the first: " + ev.failure_message();
   return finish();

@@ -75,6 +75,42 @@ FitOptions quiet_local() {
   return o;
 }
 
+// "converged" only where the optimiser met its tolerance (issue 16): the same problem with
+// a budget too small for BOBYQA to meet xtol is "budget_exhausted", with a warning naming
+// the stage, and its leave-one-out refits are judged the same way.
+TEST(Status, AnExhaustedBudgetIsNotConverged) {
+  Normal noise(7);
+  const Problem p = decay_problem(2.0, 0.7, 0.05, noise);
+  FitOptions o = quiet_local();
+  const FitResult ok = fit(p, o, "decay");
+  ASSERT_EQ(ok.status, "converged") << ok.message;
+  ASSERT_EQ(ok.stages.size(), 1u);
+  EXPECT_TRUE(ok.stages[0].converged);
+  EXPECT_LT(ok.stages[0].evaluations, o.local_evaluations);
+  EXPECT_TRUE(ok.warnings.empty());
+
+  o.local_evaluations = 6;
+  const FitResult short_run = fit(p, o, "decay");
+  EXPECT_EQ(short_run.status, "budget_exhausted");
+  EXPECT_FALSE(short_run.stages[0].converged);
+  EXPECT_EQ(short_run.stages[0].evaluations, 6);
+  ASSERT_EQ(short_run.warnings.size(), 1u);
+  EXPECT_NE(short_run.warnings[0].find("local stage that found the optimum"), std::string::npos) << short_run.warnings[0];
+  // Its statistics are still those at the best point found.
+  EXPECT_TRUE(short_run.constants[0].standard_error.has_value());
+
+  // Refits with too small a budget: the fit converged, its cross-validation did not.
+  o.local_evaluations = 400;
+  o.cross_validation = "refit";
+  o.cross_validation_evaluations = 3;
+  const FitResult cv = fit(p, o, "decay");
+  EXPECT_EQ(cv.status, "budget_exhausted");
+  EXPECT_EQ(cv.warnings.size(), p.groups.size());
+  EXPECT_NE(cv.warnings[0].find("refit (leave out t0"), std::string::npos) << cv.warnings[0];
+  o.cross_validation_evaluations = 400;
+  EXPECT_EQ(fit(p, o, "decay").status, "converged");
+}
+
 TEST(StudentT, QuantilesAgainstTheTable) {
   // Two-sided 95 % points of Student's t (any statistics table).
   EXPECT_NEAR(student_t_975(1), 12.706, 1e-3);

@@ -604,4 +604,39 @@ TEST_F(CliTest, Invert5514WithTheHeldPriorAndAKnownFirstAngle) {
 }
 
 }  // namespace
+// --- calibrate: the status and the exit code say whether the optimiser met its tolerance
+
+TEST_F(CliTest, CalibrateExitsNonZeroWhenTheBudgetRunsOut) {
+  auto campaign = [&](int budget, bool accept) {
+    Json c = Json::parse(read_text(project_path("calibration/kvlcc2.json")));
+    c["ship"] = project_path("data/ships/kvlcc2-l7.json");
+    c["constants"].erase(2);  // k_s: no effect on the MMG rudder
+    c["optimizer"] = {{"global", "none"}, {"local", "LN_BOBYQA"}, {"local_evaluations", budget}, {"threads", 1}};
+    if (accept) c["optimizer"]["accept_budget_exhausted"] = true;
+    c["statistics"] = {{"interval_basis", "stated"}, {"cross_validation", "none"}};
+    write_text(dir_ / "c.json", c.dump());
+  };
+  campaign(4, false);
+  Result r = dissel("calibrate c.json --out short --no-checkpoint");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("budget_exhausted"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("evaluation budget ran out"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "short/ship-calibrated.json"));
+  EXPECT_EQ(Json::parse(read_text(dir_ / "short/summary.json"))["status"], "budget_exhausted");
+
+  campaign(4, true);
+  r = dissel("calibrate c.json --out accepted --no-checkpoint");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("accepts an exhausted budget"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "accepted/ship-calibrated.json"));
+
+  campaign(400, false);
+  r = dissel("calibrate c.json --out full --no-checkpoint");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const Json s = Json::parse(read_text(dir_ / "full/summary.json"));
+  EXPECT_EQ(s["status"], "converged");
+  EXPECT_EQ(s["stages"][0]["converged"], true);
+  EXPECT_LT(s["stages"][0]["evaluations"].get<int>(), 400);
+}
+
 }  // namespace dissel::test

@@ -272,6 +272,13 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   EXPECT_EQ(last, total) << run_.err;
 
   const Json r = report();
+  // The 12-evaluation fit did not meet its tolerance: the status says so, the report warns,
+  // and the campaign's acceptance of it is what lets the fitted ship be used.
+  EXPECT_EQ(r["calibration"]["status"], "budget_exhausted");
+  EXPECT_EQ(r["calibration"]["accept_budget_exhausted"], true);
+  bool warned = false;
+  for (const auto& w : r["warnings"]) warned = warned || w.get<std::string>().find("evaluation budget ran out") != std::string::npos;
+  EXPECT_TRUE(warned) << r["warnings"].dump();
   // Every section of the issue is there, with its numbers.
   EXPECT_GT(at(r, "/ship/particulars/length_pp_m").get<double>(), 100.0);
   EXPECT_GT(at(r, "/ship/hull/triangles").get<int>(), 1000);

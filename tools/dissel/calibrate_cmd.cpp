@@ -65,7 +65,19 @@ void print_summary(const calibration::Campaign& c, const calibration::FitResult&
       std::cout << "   (constant)";
     std::cout << "\n";
   }
+  for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
   for (const auto& w : r.identifiability.warnings) std::cout << "  warning: " << w << "\n";
+  if (r.status == "budget_exhausted")
+    std::cout << (c.fit.accept_budget_exhausted
+                      ? "  the campaign accepts an exhausted budget (optimizer.accept_budget_exhausted): the ship is written\n"
+                      : "  not converged: ship-calibrated.json is not written (exit 3); raise the budget, or set "
+                        "optimizer.accept_budget_exhausted to use the best point found\n");
+}
+
+// The fit's constants may be written into a ship: converged, or stopped on a budget the
+// campaign accepts.
+bool usable(const calibration::Campaign& c, const calibration::FitResult& r) {
+  return r.status == "converged" || (r.status == "budget_exhausted" && c.fit.accept_budget_exhausted);
 }
 
 }  // namespace
@@ -92,7 +104,7 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     const calibration::FitResult r = calibration::fit(problem, fo, c.source);
     write_file_atomic(o->out_dir + "/summary.json", calibration::summary_json(c, problem, r).dump(2) + "\n");
     write_file_atomic(o->out_dir + "/residuals.csv", calibration::residuals_csv(c, problem, r));
-    if (r.status == "converged") {
+    if (usable(c, r)) {
       // A constant with no effect on any measurement keeps its start (calibration::calibrated_theta);
       // the data-set offsets are not the ship's (the notes say so).
       const Ship ship = calibration::calibrated_ship(c, r, "dissel calibrate " + o->campaign_path, "summary.json");
@@ -101,7 +113,7 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     if (!fo.checkpoint_path.empty() && !o->keep_checkpoint && r.status == "converged")
       std::filesystem::remove(fo.checkpoint_path, ec);
     print_summary(c, r);
-    return r.status == "converged" ? 0 : 3;
+    return usable(c, r) ? 0 : 3;
   });
 }
 

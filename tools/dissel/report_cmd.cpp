@@ -761,7 +761,8 @@ int run_report(const ReportOptions& o) {
       const calibration::FitResult r = calibration::fit(problem, fo, cal->source);
       calibration_json = calibration::summary_json(*cal, problem, r);
       write_file_atomic((staging.dir() / "calibration-residuals.csv").string(), calibration::residuals_csv(*cal, problem, r));
-      if (r.status == "converged") {
+      for (const std::string& w : r.warnings) warnings.push_back("Calibration: " + w + ".");
+      if (r.status == "converged" || (r.status == "budget_exhausted" && cal->fit.accept_budget_exhausted)) {
         // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
         const std::vector<double> theta = calibration::calibrated_theta(r);
         ship = calibration::calibrated_ship(*cal, r, "dissel report (calibration " + c.calibration_file + ")", "report.json (/calibration)");
@@ -775,9 +776,9 @@ int run_report(const ReportOptions& o) {
         write_file_atomic((staging.dir() / "ship-calibrated.json").string(), ship_to_json(*ship, staging.out()) + "\n");
       } else {
         ship = cal->ship;
-        origin = "the calibration's ship without fitted constants (the calibration failed)";
-        warnings.push_back("The calibration did not converge (" + r.message + "): every other section uses the ship of " +
-                           cal->ship_path + " as it is.");
+        origin = "the calibration's ship without fitted constants (the calibration ended " + r.status + ")";
+        warnings.push_back("The calibration ended " + r.status + (r.message.empty() ? "" : " (" + r.message + ")") +
+                           ": every other section uses the ship of " + cal->ship_path + " as it is.");
       }
     });
   } else {

@@ -82,7 +82,7 @@ struct FitOptions {
   // "LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA", or gradient-based "LD_SLSQP",
   // "LD_LBFGS" (central-difference gradients: the simulator runs in double precision).
   std::string local_algorithm = "LN_BOBYQA";
-  int local_evaluations = 200;
+  int local_evaluations = 1000;
   // Local polishes from: the global optimum, the campaign's start, and multistart - 1
   // points drawn uniformly in the box from the seed.
   int multistart = 1;
@@ -98,7 +98,11 @@ struct FitOptions {
   // "refit" (each case left out, local polish from the optimum), "linearized" (one
   // Gauss-Newton step from the optimum with the case's rows removed: no new runs), "none".
   std::string cross_validation = "refit";
-  int cross_validation_evaluations = 60;
+  int cross_validation_evaluations = 1000;
+  // An evaluation budget that ran out before a local stage or a refit met its tolerance
+  // leaves the fit "budget_exhausted" (fit()); a campaign that accepts that says so here,
+  // and the CLI then writes the calibrated ship and exits 0, with the warning.
+  bool accept_budget_exhausted = false;
   // Evaluation cache on disk: every evaluation is kept, and a rerun with the same problem
   // replays the cached ones, so that an interrupted run resumes where it stopped (the
   // optimisers are deterministic for a seed, so they retrace the same path).
@@ -135,11 +139,15 @@ struct Identifiability {
 
 struct StageResult {
   std::string stage;      // "global", "local", "cross-validation"
+  std::string label;      // "global", "local 2/3", "leave out captive/1029"
   std::string algorithm;
   std::vector<double> start, theta;
   double objective = 0.0;
   int evaluations = 0;
   std::string outcome;    // NLopt's result code, or the reason it stopped
+  // The stage met its tolerance (NLopt's success, ftol, xtol or stopval): never for a
+  // global stage, which has no tolerance and always spends its budget.
+  bool converged = false;
 };
 
 struct CrossValidationCase {
@@ -153,9 +161,14 @@ struct CrossValidationCase {
 };
 
 struct FitResult {
-  // "converged": a finite optimum with finite statistics; "failed": no evaluation
-  // succeeded, or the optimum could not be evaluated (message says why).
+  // "converged": the local stage that gave the optimum met its tolerance, and so did every
+  // leave-one-out refit, and the statistics at the optimum are finite;
+  // "budget_exhausted": one of them stopped on its evaluation budget instead (message and
+  // warnings name which); "not_converged": one stopped for another reason (round-off, an
+  // exception); "failed": no evaluation succeeded, or the optimum could not be evaluated.
+  // The statistics are computed in every case but "failed", at the best point found.
   std::string status = "failed";
+  std::vector<std::string> warnings;  // about the optimisation (the identifiability's are there)
   std::string message;
   std::vector<ConstantResult> constants;
   std::vector<ConstantResult> offsets;  // one per Problem::offsets, in its order
