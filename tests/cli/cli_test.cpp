@@ -516,7 +516,8 @@ TEST_F(CliTest, Invert5514RecoversTheRudderOfASimulatedTrack) {
   EXPECT_EQ(Json::parse(read_text(dir_ / "inv" / "summary.json")), s);  // --json prints the file
   const std::string status = s["status"].get<std::string>();
   EXPECT_TRUE(status == "ok" || status == "poorly_determined") << status;
-  EXPECT_TRUE(s["converged"].get<bool>()) << s["termination"];
+  EXPECT_TRUE(s["stopping"] == "tolerance" || s["stopping"] == "stall_rule") << s["termination"];
+  EXPECT_EQ(s["converged"].get<bool>(), s["stopping"] == "tolerance") << s["termination"];
   EXPECT_EQ(s["smoothing_choice"].get<std::string>(), "given");
   EXPECT_EQ(s["outliers"].get<int>(), 0);
   // A noise-free track: the re-simulation follows it well inside the stated 0.05 m.
@@ -569,7 +570,8 @@ TEST_F(CliTest, Invert5514WithTheHeldPriorAndAKnownFirstAngle) {
   EXPECT_EQ(s["rudder_prior"].get<std::string>(), "held");
   EXPECT_TRUE(s["steady_start"].get<bool>());
   EXPECT_EQ(s["initial_rudder_deg"].get<double>(), 0.0);
-  EXPECT_TRUE(s["converged"].get<bool>()) << s["termination"];
+  EXPECT_TRUE(s["stopping"] == "tolerance" || s["stopping"] == "stall_rule") << s["termination"];
+  EXPECT_EQ(s["converged"].get<bool>(), s["stopping"] == "tolerance") << s["termination"];
   const auto knots = csv_rows(read_text(dir_ / "inv" / "rudder.csv"));
   ASSERT_EQ(knots.size(), 21u);
   for (const auto& k : knots) {

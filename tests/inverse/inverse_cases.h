@@ -127,6 +127,12 @@ inline ManoeuvreRun smooth_random_run(const SimulationModel& model, double speed
   return run_rudder_history(model, model.parameters, setup, t, a);
 }
 
+// The solve ended by Ceres' tolerance (converged) or by the declared stall rule (not
+// converged, and saying so): the two ways a least-squares inverse may end well.
+inline bool ended_well(const InverseResult& r) {
+  return (r.stopping == "tolerance" && r.converged) || (r.stopping == "stall_rule" && !r.converged);
+}
+
 inline double rms_rudder_error(const InverseResult& r, const RoundTripCase& c, std::size_t skip_end = 0) {
   double sum = 0;
   std::size_t n = 0;

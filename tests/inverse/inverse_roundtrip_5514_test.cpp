@@ -45,8 +45,8 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
   ASSERT_TRUE(run.result.completed) << run.result.message;
   const test::RoundTripCase c = test::sample_track(run, kNoise, 2, 20.0, 9);
   InverseOptions o = options();
-  // The discrepancy search with its defaults: on this ship the first weight (100 /rad) leaves
-  // the fit below the noise, so the linearised prediction of the weight has to work.
+  // The weight of the largest marginal likelihood, found from the first solve's linearised
+  // fit (100 /rad) and settled by the next.
   const InverseResult r = invert_track(m, m.parameters, c.track, o);
   // The last 20 s are left out of the comparison: the rudder there has barely acted on any
   // fix (docs/inverse.md, limits).
@@ -61,13 +61,14 @@ TEST(InverseRoundTrip5514, SmoothHistoryOnThePotentialFlowHull) {
             << r.time_step_s << " s, right-hand sides " << r.rhs_jet_evaluations << " with Jets, "
             << r.rhs_evaluations << " without\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
-  EXPECT_TRUE(r.converged) << r.termination;
-  // The search ends within the 5 % band of the discrepancy principle, in at most three solves
-  // (the first, and the one at the predicted weight; measured: 2).
-  EXPECT_EQ(r.smoothing_choice, "discrepancy principle");
+  EXPECT_TRUE(test::ended_well(r)) << r.stopping << ": " << r.termination;
+  // The search settles in at most three solves (the first, and the one at the predicted
+  // weight; measured: 2, at 203 /rad).
+  EXPECT_EQ(r.smoothing_choice, "marginal likelihood");
   EXPECT_LE(r.solves, 3);
   EXPECT_TRUE(r.status == "ok" || r.status == "poorly_determined") << r.status;
-  // Measured 2.40 deg (docs/inverse.md) for a history of 5.3 deg RMS; the bound keeps a margin
+  // Measured 1.78 deg (2.40 with the discrepancy principle; docs/inverse.md) for a history of
+  // 5.3 deg RMS; the bound keeps a margin
   // and stays well below the size of the history itself.
   EXPECT_LT(rms, 4.0);
   EXPECT_LT(rms, 0.75 * true_rms);
@@ -131,7 +132,7 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
             << " s, status " << r.status << "\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
   for (const auto& l : r.active_limits) std::cout << "  limit " << l.kind << " " << l.start_s << "-" << l.end_s << "\n";
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(test::ended_well(r)) << r.stopping << ": " << r.termination;
   EXPECT_EQ(r.outliers, 3);
   EXPECT_LT(r.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
   // Measured 4.0 deg RMS on a history of +-20 deg with the defaults (the smooth prior, which
@@ -145,7 +146,7 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   const double hrms = test::rms_rudder_error(rh, c, 20) / kInvDeg;
   std::cout << "5514 zigzag 20/20, held prior, rudder 0 at the start: rudder RMS error " << hrms << " deg, track RMS "
             << rh.rms_track_error_m << " m, iterations " << rh.iterations << ", status " << rh.status << "\n";
-  EXPECT_TRUE(rh.converged) << rh.termination;
+  EXPECT_TRUE(test::ended_well(rh)) << rh.stopping << ": " << rh.termination;
   EXPECT_EQ(rh.outliers, 3);
   EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
   // Issue 5's bound was 1 deg, measured 0.93 deg before the forward model was corrected

@@ -28,7 +28,8 @@ namespace {
 using Json = nlohmann::json;
 
 struct InvertOptions {
-  std::string ship_path, track_path, out_dir, method = "least-squares", rudder_prior = "smooth";
+  std::string ship_path, track_path, out_dir, method = "least-squares", rudder_prior = "smooth",
+      smoothing_rule = "evidence";
   std::optional<double> speed_kn, speed_m_s, propeller_rps, noise_m, knot_spacing_s, segment_s, time_step_s,
       smoothing_weight, initial_rudder_deg;
   bool unsteady_start = false;
@@ -51,10 +52,14 @@ void row(std::ostringstream& out, std::initializer_list<double> values) {
 std::string rudder_csv(const InverseResult& r) {
   std::ostringstream out;
   out << "# dissel invert (" << r.method << "): rudder angle at the knots, linear between them; "
-      << "positive turns the ship to starboard (docs/frames.md). 95 % band.\n";
-  out << "time_s,rudder_deg,rudder_lo_deg,rudder_hi_deg\n";
+      << "positive turns the ship to starboard (docs/frames.md). 95 % band: +-1.96 sqrt(sigma^2 + bias^2), sigma the "
+         "posterior standard deviation from the noise, bias the estimated smoothing bias (docs/inverse.md); model "
+         "error is not in it.\n";
+  out << "time_s,rudder_deg,rudder_lo_deg,rudder_hi_deg,sigma_deg,bias_deg\n";
   for (std::size_t k = 0; k < r.knot_time_s.size(); ++k)
-    row(out, {r.knot_time_s[k], r.rudder_rad[k] / kDeg, r.rudder_lo_rad[k] / kDeg, r.rudder_hi_rad[k] / kDeg});
+    row(out, {r.knot_time_s[k], r.rudder_rad[k] / kDeg, r.rudder_lo_rad[k] / kDeg, r.rudder_hi_rad[k] / kDeg,
+              k < r.rudder_sigma_rad.size() ? r.rudder_sigma_rad[k] / kDeg : 0.0,
+              k < r.rudder_bias_rad.size() ? r.rudder_bias_rad[k] / kDeg : 0.0});
   return out.str();
 }
 
@@ -109,7 +114,10 @@ Json summary_json(const InvertOptions& o, const Ship& ship, const InverseResult&
               {"iterations", r.iterations},
               {"solves", r.solves},
               {"termination", r.termination},
-              {"converged", r.converged},
+              {"converged", r.stopping == "closed_form" ? Json(nullptr) : Json(r.converged)},
+              {"stopping", r.stopping},
+              {"band", "95 %: +-1.96 sqrt(sigma^2 + bias^2), the posterior sigma from the noise and the estimated "
+                       "smoothing bias; excludes model error"},
               {"active_limits", limits},
               {"smoothing_weight_1_rad", r.smoothing_weight},
               {"smoothing_choice", r.smoothing_choice},
@@ -165,6 +173,8 @@ int run(const InvertOptions& o) {
   io.segment_s = o.segment_s;
   io.time_step_s = o.time_step_s;
   io.smoothing_weight = o.smoothing_weight;
+  io.smoothing_rule = o.smoothing_rule == "discrepancy" ? InverseOptions::SmoothingRule::kDiscrepancy
+                                                        : InverseOptions::SmoothingRule::kEvidence;
   io.rudder_prior = rudder_prior_from_name(o.rudder_prior);
   io.steady_start = !o.unsteady_start;
   if (o.initial_rudder_deg) {
@@ -194,7 +204,7 @@ int run(const InvertOptions& o) {
               << std::setprecision(4) << "  track RMS error " << r.rms_track_error_m << " m (noise " << r.noise_m
               << " m" << (r.noise_estimated ? ", estimated" : "") << "), " << r.outliers << " outliers, "
               << r.knot_time_s.size() << " knots every " << r.knot_spacing_s << " s, " << r.iterations
-              << " iterations (" << r.termination << ")\n";
+              << " iterations (" << r.termination << (r.converged ? ", converged" : "") << ")\n";
     for (const auto& l : r.active_limits)
       std::cout << "  limit active: " << l.kind << " from " << l.start_s << " s to " << l.end_s << " s\n";
     for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
@@ -230,7 +240,11 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
   sub->add_option("--segment-s", o->segment_s, "Multiple-shooting segment length [s] (default 10 knot spacings)");
   sub->add_option("--time-step-s", o->time_step_s, "RK4 step bound [s] (default from the stiffest mode)");
   sub->add_option("--smoothing-weight", o->smoothing_weight,
-                  "Weight of the rudder prior [1/rad] (default: discrepancy principle)");
+                  "Weight of the rudder prior [1/rad] (default: chosen by --smoothing-rule)");
+  sub->add_option("--smoothing-rule", o->smoothing_rule,
+                  "evidence (default for the smooth prior: the weight of the largest marginal likelihood) or "
+                  "discrepancy (the fit's residual equal to the noise; always used by the held prior)")
+      ->check(CLI::IsMember({"evidence", "discrepancy"}));
   sub->add_option("--rudder-prior", o->rudder_prior,
                   "smooth (default: second differences, an autopilot or a smooth history) or held (total "
                   "variation: holds joined by moves, as in zigzags, turning circles and a helmsman's steps)")

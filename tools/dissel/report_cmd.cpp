@@ -603,6 +603,8 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   for (double s : r.rudder_sigma_rad) max_sigma = std::max(max_sigma, s);
   Json j = {{"id", c.id}, {"name", c.name}, {"method", r.method}, {"track", in.description},
             {"fixes", in.track.size()}, {"speed_m_s", c.speed_m_s}, {"status", r.status}, {"warnings", r.warnings},
+            {"converged", r.stopping == "closed_form" ? Json(nullptr) : Json(r.converged)}, {"stopping", r.stopping},
+            {"smoothing_choice", r.smoothing_choice},
             {"noise_m", finite(r.noise_m)}, {"knots", r.knot_time_s.size()}, {"knot_spacing_s", finite(r.knot_spacing_s)},
             {"rms_track_error_m", finite(r.rms_track_error_m)}, {"outliers", r.outliers},
             {"max_rudder_sigma_deg", finite(max_sigma / kDeg)}, {"rudder_prior", c.rudder_prior},

@@ -414,6 +414,8 @@ struct LinearisedFit {
   Eigen::SparseMatrix<double, Eigen::RowMajor> j_pos;
   Eigen::VectorXd r_pos;
   double weight = 0;  // of the smoothness rows above
+  double chi2_fixed = 0, chi2_smooth = 0;  // |r|^2 of the two groups at the linearisation point
+  int smooth_rank = 0;                     // rows of the smoothness prior (its rank)
 };
 
 Eigen::SparseMatrix<double, Eigen::RowMajor> to_eigen(const ceres::CRSMatrix& m) {
@@ -447,6 +449,35 @@ LinearisedPrediction predict(const LinearisedFit& f, double w) {
   out.rms = r.size() > 0 ? std::sqrt(r.squaredNorm() / double(r.size())) : 0.0;
   out.ok = true;
   return out;
+}
+
+// The smoothing-bias probe: the band's bias term is the linearised fit at this fraction of the
+// smoothing weight minus the fit (docs/inverse.md, The band).
+constexpr double kBiasProbe = 0.25;
+
+// The log marginal likelihood of the smoothing weight w (the evidence; Laplace's
+// approximation about the linearised fit's Gauss-Newton optimum at w, up to a constant):
+// log p(data | w) = -chi2_min(w) / 2 - log det H(w) / 2 + rank(D) log w, with H(w) = J^T J of
+// the data and the other priors plus w^2 D^T D. The smoothness prior on the knots is
+// N(0, (w^2 D^T D)^-1) on the range of D^T (improper along its null space: a constant
+// angle and a constant rate, whatever w), whence its normalisation w^rank.
+std::optional<double> log_evidence(const LinearisedFit& f, double w) {
+  const double c2 = (w / f.weight) * (w / f.weight);
+  Eigen::SparseMatrix<double> h = f.h_fixed + c2 * f.h_smooth;
+  for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd g = f.g_fixed + c2 * f.g_smooth;
+  const Eigen::VectorXd step = ldlt.solve(g);
+  if (ldlt.info() != Eigen::Success || !step.allFinite()) return std::nullopt;
+  const double chi2 = f.chi2_fixed + c2 * f.chi2_smooth - g.dot(step);
+  const Eigen::VectorXd dd = ldlt.vectorD();
+  double logdet = 0;
+  for (int i = 0; i < dd.size(); ++i) {
+    if (!(dd(i) > 0)) return std::nullopt;
+    logdet += std::log(dd(i));
+  }
+  return -0.5 * chi2 - 0.5 * logdet + f.smooth_rank * std::log(w);
 }
 
 // ---- Local polynomial fits for the quasi-steady method.
@@ -983,7 +1014,8 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     out.segment_s = 0;
     out.segments = 0;
     out.smoothing_choice = "none (local cubic fits over +-" + fmt(window) + " s)";
-    out.converged = true;
+    out.converged = false;  // no iterative solve: nothing to converge
+    out.stopping = "closed_form";
     out.termination = "closed form at each fix";
     // Band: a parametric bootstrap, the fits repeated on the smoothed track plus noise.
     std::mt19937 gen(12345);
@@ -1278,6 +1310,9 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       f.g_fixed = j_seg.transpose() * rs + j_other.transpose() * ro;
       f.h_smooth = Eigen::SparseMatrix<double>(j_smooth.transpose()) * j_smooth;
       f.g_smooth = j_smooth.transpose() * rm;
+      f.chi2_fixed = rs.squaredNorm() + ro.squaredNorm();
+      f.chi2_smooth = rm.squaredNorm();
+      f.smooth_rank = int(rm.size());
       // The position rows of the fixes inside Huber's quadratic zone (there the residual is
       // the plain e / sigma) and within the discrepancy's 4 sigma: the outliers stay out.
       std::vector<int> rows;
@@ -1301,9 +1336,55 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
       return f;
     };
     std::size_t chosen = 0;
+    const bool evidence_rule = o.rudder_prior == InverseOptions::RudderPrior::kSmooth &&
+                               o.smoothing_rule == InverseOptions::SmoothingRule::kEvidence;
     if (o.smoothing_weight) {
       run(weight);
       out.smoothing_choice = "given";
+    } else if (evidence_rule) {
+      // Empirical Bayes: the weight of the largest log marginal likelihood (log_evidence),
+      // found on the fit linearised at the last solve's solution (a grid of 0.05 decades
+      // over [1e-2, 1e6] /rad, then golden section), the next solve at that weight, until
+      // the weight moves by less than 5 % (at most 5 solves). No model runs between solves.
+      constexpr double kWMin = 1e-2, kWMax = 1e6;
+      constexpr int kMaxSolves = 5;
+      double w = weight;
+      run(w);
+      bool settled = false;
+      while (out.solves < kMaxSolves) {
+        if (last_summary.termination_type == ceres::FAILURE) break;
+        const std::optional<LinearisedFit> lin = linearise(w);
+        if (!lin) break;
+        auto le = [&](double lw) {
+          const std::optional<double> e = log_evidence(*lin, std::pow(10.0, lw));
+          return e ? *e : -std::numeric_limits<double>::infinity();
+        };
+        double best_lw = std::log10(w), best_e = le(best_lw);
+        for (double lw = std::log10(kWMin); lw <= std::log10(kWMax) + 1e-9; lw += 0.05)
+          if (const double e = le(lw); e > best_e) best_e = e, best_lw = lw;
+        if (!std::isfinite(best_e)) break;
+        double a = best_lw - 0.05, b = best_lw + 0.05;
+        const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
+        double c = b - gr * (b - a), dd = a + gr * (b - a), fc = le(c), fd = le(dd);
+        for (int it = 0; it < 30; ++it) {
+          if (fc > fd) b = dd, dd = c, fd = fc, c = b - gr * (b - a), fc = le(c);
+          else a = c, c = dd, fc = fd, dd = a + gr * (b - a), fd = le(dd);
+        }
+        const double w_next = std::clamp(std::pow(10.0, 0.5 * (a + b)), kWMin, kWMax);
+        if (std::abs(std::log(w_next / w)) < std::log(1.05)) {
+          settled = true;
+          break;
+        }
+        w = w_next;
+        run(w);
+      }
+      chosen = trials.size() - 1;
+      out.smoothing_choice = settled ? "marginal likelihood"
+                                     : "marginal likelihood: the weight had not settled within 5 % after " +
+                                           std::to_string(out.solves) + " solves";
+      if (!settled)
+        out.warnings.push_back("the smoothing weight of the largest marginal likelihood had not settled after " +
+                               std::to_string(out.solves) + " solves (last " + fmt(w) + " /rad)");
     } else {
       // Discrepancy principle (Morozov): a weight at which the RMS per axis of the fit's
       // position residuals is within 5 % of the stated noise, reached from the first weight
@@ -1398,8 +1479,18 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
     out.smoothing_weight = weight;
     const ceres::Solver::Summary& summary = trials[chosen].summary;
     out.termination = ceres::TerminationTypeToString(summary.termination_type);
-    out.converged = summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS;
-    if (!out.converged) {
+    // "Converged" only where Ceres met its tolerance. The stall rule (StallCallback) is a
+    // stopping rule of ours, declared and on by default: its solve is not converged, and says
+    // so, but its answer is used (it is what the options asked for).
+    out.converged = summary.termination_type == ceres::CONVERGENCE;
+    if (out.converged) {
+      out.stopping = "tolerance";
+    } else if (summary.termination_type == ceres::USER_SUCCESS) {
+      out.stopping = "stall_rule";
+      out.termination = "stall rule (the last three iterations lowered chi^2 by less than " + fmt(o.stall_chi2) +
+                        "; not Ceres' tolerance: --stall-chi2 0 runs to it)";
+    } else {
+      out.stopping = summary.termination_type == ceres::NO_CONVERGENCE ? "iteration_limit" : "failed";
       out.status = "not_converged";
       out.warnings.push_back("Ceres stopped without convergence: " + summary.message);
     }
@@ -1436,6 +1527,21 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
           double c = 0;
           cov.GetCovarianceBlock(&knots.angle_rad[std::size_t(k)], &knots.angle_rad[std::size_t(k)], &c);
           out.rudder_sigma_rad[std::size_t(k)] = std::isfinite(c) && c >= 0 ? std::sqrt(c) : s.max_angle;
+        }
+        // The smoothing bias (docs/inverse.md, The band): the posterior leaves out the pull of
+        // the prior, which dominates where the track barely determines the rudder. Estimated
+        // as the linearised fit at a quarter of the weight minus the fit: the prior's
+        // precision is then a sixteenth, and for a smooth history the bias, which scales
+        // with it, mostly gone. The band adds it to the posterior variance.
+        out.rudder_bias_rad.assign(std::size_t(nk), 0.0);
+        if (const std::optional<LinearisedFit> lin = linearise(weight)) {
+          const double c2 = kBiasProbe * kBiasProbe;
+          Eigen::SparseMatrix<double> h = lin->h_fixed + c2 * lin->h_smooth;
+          for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
+          Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+          const Eigen::VectorXd b = ldlt.solve(lin->g_fixed + c2 * lin->g_smooth);
+          if (ldlt.info() == Eigen::Success && b.allFinite())
+            for (int k = 0; k < nk; ++k) out.rudder_bias_rad[std::size_t(k)] = std::min(std::abs(b(k)), 2 * s.max_angle);
         }
       } else {
         out.warnings.push_back("the covariance could not be computed (the Jacobian is rank deficient): the rudder "
@@ -1482,10 +1588,12 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
   double worst = 0, worst_t = 0;
   for (int k = 0; k < nk; ++k) {
     const double t = t0 + k * spacing, a = knots.angle_rad[std::size_t(k)], sg = out.rudder_sigma_rad[std::size_t(k)];
+    const double bias = k < int(out.rudder_bias_rad.size()) ? out.rudder_bias_rad[std::size_t(k)] : 0.0;
+    const double half = 1.96 * std::sqrt(sg * sg + bias * bias);
     out.knot_time_s.push_back(t);
     out.rudder_rad.push_back(a);
-    out.rudder_lo_rad.push_back(std::max(-s.max_angle, a - 1.96 * sg));
-    out.rudder_hi_rad.push_back(std::min(s.max_angle, a + 1.96 * sg));
+    out.rudder_lo_rad.push_back(std::max(-s.max_angle, a - half));
+    out.rudder_hi_rad.push_back(std::min(s.max_angle, a + half));
     // The rudder in the last moments before the final fix barely acts on any fix; its band
     // is wide by nature and does not make the whole history poorly determined.
     if (t <= t_end - std::max(s.fast_tc, 2 * spacing) && sg > worst) worst = sg, worst_t = t;

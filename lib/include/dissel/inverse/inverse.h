@@ -27,7 +27,14 @@ struct InverseOptions {
   std::optional<double> knot_spacing_s;  // default from the data rate and the yaw time constant
   std::optional<double> segment_s;       // multiple-shooting segment length (default 10 knots)
   std::optional<double> time_step_s;     // RK4 step bound (default from the stiffest mode)
-  std::optional<double> smoothing_weight;  // fixed weight instead of the discrepancy search
+  std::optional<double> smoothing_weight;  // fixed weight instead of the search below
+  // How the smoothing weight is chosen when it is not given (docs/inverse.md): kEvidence,
+  // the weight of the largest marginal likelihood of the data (empirical Bayes, Laplace's
+  // approximation about the linearised fit), under which the posterior band covers the
+  // truth about as often as it says in repeated trials; kDiscrepancy, Morozov's principle
+  // (the fit's residual equal to the noise), which smooths more and gives a band too
+  // narrow for its bias. The held prior is not Gaussian, so it always uses kDiscrepancy.
+  enum class SmoothingRule { kEvidence, kDiscrepancy } smoothing_rule = SmoothingRule::kEvidence;
   // The prior on the rudder history (docs/inverse.md): kSmooth, second differences of the
   // angle (an autopilot, a smooth history); kHeld, the total variation of the angle (a
   // Huber-smoothed L1 of its first differences): holds joined by moves, as when orders are
@@ -72,8 +79,11 @@ struct ActiveLimit {
 
 struct InverseResult {
   std::string method;  // "least-squares" | "quasi-steady"
-  // The rudder history at its knots (piecewise linear between them) with the 95 % band.
-  std::vector<double> knot_time_s, rudder_rad, rudder_lo_rad, rudder_hi_rad, rudder_sigma_rad;
+  // The rudder history at its knots (piecewise linear between them) with the 95 % band:
+  // +-1.96 sqrt(sigma^2 + bias^2), sigma the posterior standard deviation (the noise's
+  // share), bias the estimated smoothing bias (least squares; docs/inverse.md, The band).
+  // Neither includes model error.
+  std::vector<double> knot_time_s, rudder_rad, rudder_lo_rad, rudder_hi_rad, rudder_sigma_rad, rudder_bias_rad;
   // The re-simulated track at the fix times under the fitted rudder history: least squares,
   // each multiple-shooting segment from its fitted initial state (joined within
   // max_continuity_defect_m); quasi-steady, one shooting from the track's first state.
@@ -98,8 +108,14 @@ struct InverseResult {
   // right-hand-side evaluations inside them (double; ceres::Jet with 13 derivatives).
   long long segment_evaluations = 0, segment_jacobian_evaluations = 0;
   long long rhs_evaluations = 0, rhs_jet_evaluations = 0;
-  std::string termination;         // Ceres' termination of the last solve
+  std::string termination;         // Ceres' termination of the last solve, or the rule that stopped it
+  // True only where Ceres met its function tolerance in the chosen solve. `stopping` says
+  // what ended it: "tolerance" (converged), "stall_rule" (InverseOptions::stall_chi2, a
+  // declared statistical rule: the answer is used, but it is not "converged"),
+  // "iteration_limit" or "failed" (status "not_converged"), "closed_form" (quasi-steady:
+  // no iterative solve; converged is false).
   bool converged = false;
+  std::string stopping;
   double propeller_rps = 0;
   bool propeller_rps_solved = false;
   double knot_spacing_s = 0, segment_s = 0, time_step_s = 0, yaw_time_constant_s = 0;
