@@ -207,7 +207,7 @@ TEST(Twin, Kvlcc2RecoversSlipstreamAndRudderBlockingWithinIntervals) {
   const Prediction clean = base.predict(truth);
   ASSERT_TRUE(clean.ok) << clean.message;
   Normal noise(2024);
-  const int draws = 12;
+  const int draws = 60;
   int hits = 0;
   double se_sum = 0, s = 0, s2 = 0;
   FitOptions o = c.fit;
@@ -233,12 +233,16 @@ TEST(Twin, Kvlcc2RecoversSlipstreamAndRudderBlockingWithinIntervals) {
       EXPECT_GE(*r.constants[1].interval_high, truth[1]);
     }
   }
-  // 24 intervals at 95 %: 20 or more hit with probability 0.99; too narrow intervals fail.
-  EXPECT_GE(hits, 20);
+  // 120 intervals at 95 % in repeated trials (issue 16: 90-98 % over at least 50 draws).
+  const double coverage = double(hits) / (2.0 * draws);
+  std::cout << "twin: the 95 % intervals hold the truth in " << 100 * coverage << " % of " << 2 * draws << "\n";
+  EXPECT_GE(coverage, 0.90);
+  EXPECT_LE(coverage, 0.98);
   const double sd = std::sqrt(std::max(0.0, s2 / draws - (s / draws) * (s / draws)));
-  // The stated standard error of k_s matches the scatter of the estimates (loosely: 12 draws).
-  EXPECT_GT(se_sum / draws / sd, 0.55);
-  EXPECT_LT(se_sum / draws / sd, 1.8);
+  // The stated standard error of k_s matches the scatter of the estimates (60 draws: the
+  // scatter's own standard error is 9 %).
+  EXPECT_GT(se_sum / draws / sd, 0.75);
+  EXPECT_LT(se_sum / draws / sd, 1.33);
 }
 
 // ---- Identifiability ----------------------------------------------------------------
