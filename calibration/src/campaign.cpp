@@ -14,6 +14,7 @@
 
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
+#include "dissel/inverse/inverse.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/json_reader.h"
 #include "dissel/io/ship_file.h"
@@ -444,8 +445,14 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
     if (!(time > last)) throw InputError(file, "line " + std::to_string(t.rows[i].line) + ", column time_s", "times strictly increasing", format_number(time));
     last = time;
     cs.history_time_s.push_back(time);
-    cs.history_rudder_rad.push_back(t.number(i, rudder_col) * kDeg);
+    const double rudder = t.number(i, rudder_col);
+    // A rudder angle beyond 90 deg is no rudder angle: most likely another unit.
+    if (!(std::abs(rudder) <= 90.0))
+      throw InputError(file, "line " + std::to_string(t.rows[i].line) + ", column rudder_deg",
+                       "a rudder angle in degrees, within +-90", format_number(rudder));
+    cs.history_rudder_rad.push_back(rudder * kDeg);
   }
+  cs.file = file;
   if (std::abs(cs.history_time_s.front()) > 1e-9)
     throw InputError(file, "line " + std::to_string(t.rows[0].line) + ", column time_s", "a series that starts at 0 s", format_number(cs.history_time_s.front()));
   cs.setup.duration_s = cs.history_time_s.back();
@@ -891,6 +898,20 @@ Problem make_problem(const Campaign& c) {
   }
   // The model without pointer constants is built once; with them, once per evaluation.
   auto base = std::make_shared<const SimulationModel>(build_simulation_model(c.ship));
+  // A time series shorter than the ship's slower sway-yaw time constant at its speed cannot
+  // show the ship's response to its rudder: refused, naming the file.
+  for (const CaseSpec& cs : c.cases) {
+    if (cs.type != CaseSpec::Type::kTimeSeries) continue;
+    const double v = cs.setup.approach_speed_m_s;
+    const double rps = cs.setup.propeller_rps ? *cs.setup.propeller_rps
+                                              : (base->ship.propellers.empty() ? 0.0 : self_propulsion_rps(*base, base->parameters, v));
+    const double tc = linearised_scales(*base, base->parameters, v, rps).yaw_time_constant_s;
+    if (cs.setup.duration_s < tc)
+      throw InputError(cs.file, "column time_s",
+                       "a run at least as long as the ship's yaw time constant at " + format_number(v) + " m/s (" +
+                           format_number(tc) + " s)",
+                       "a run of " + format_number(cs.setup.duration_s) + " s");
+  }
   const std::size_t n = p.measurements.size();
   p.predict = [&c, base, offsets, n](const std::vector<double>& theta) {
     Prediction pr;

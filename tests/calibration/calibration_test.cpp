@@ -48,7 +48,7 @@ Problem decay_problem(double a, double b, double sigma, Normal& noise) {
     const double t = 0.5 * i;
     Measurement m;
     m.dataset = "decay";
-    m.case_name = "t" + std::to_string(i);
+    m.case_name = std::string("t").append(std::to_string(i));  // (GCC 12 warns falsely on "t" + string)
     m.quantity = "y";
     m.measured = a * std::exp(-b * t) + sigma * noise();
     m.uncertainty = sigma;
@@ -792,6 +792,42 @@ TEST(CampaignFiles, The5514CampaignReproducesTheCommittedCalibratedShip) {
   ASSERT_EQ(fitted.constants.rudder_blocking.c.size(), committed.constants.rudder_blocking.c.size());
   for (std::size_t k = 0; k < fitted.constants.rudder_blocking.c.size(); ++k)
     EXPECT_EQ(fitted.constants.rudder_blocking.c[k], committed.constants.rudder_blocking.c[k]) << k;  // kept at 0
+}
+
+// Time series (issue 16, Bad input): every fault names the file, the line and the column,
+// and nothing is fitted.
+TEST(BadInput, TimeSeriesFaultsNameTheFileLineAndColumn) {
+  const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
+  auto campaign = [&](const std::string& name, const std::string& csv) {
+    const std::string file = write_temp(name, csv);
+    return std::make_pair(file, minimal_campaign(ks, R"([{"type": "time_series", "name": "zz", "file": ")" + file +
+                                                         R"(", "speed_m_s": 1.1725, "channels": {"heading_deg": 0.5}}])"));
+  };
+  auto expect = [&](const std::pair<std::string, std::string>& fc, const std::string& where, const std::string& what) {
+    try {
+      const Campaign c = parse_campaign_text(fc.second, "bad.json", {});
+      (void)make_problem(c);
+      ADD_FAILURE() << "no error; expected one at " << where;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(fc.first), std::string::npos) << m;
+      EXPECT_NE(m.find(where), std::string::npos) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+    }
+  };
+  std::string good = "time_s,rudder_deg,heading_deg\n";
+  for (int i = 0; i <= 60; ++i) good += std::to_string(i) + ",5," + std::to_string(0.5 * i) + "\n";
+  // A good one loads and makes a problem.
+  EXPECT_NO_THROW((void)make_problem(parse_campaign_text(campaign("ts_good.csv", good).second, "good.json", {})));
+  expect(campaign("ts_time.csv", "time_s,rudder_deg,heading_deg\n0,0,0\n1,0,0\n1,0,0\n"), "line 4, column time_s",
+         "times strictly increasing");
+  expect(campaign("ts_nan.csv", "time_s,rudder_deg,heading_deg\n0,0,0\n1,nan,0\n"), "line 3, column rudder_deg",
+         "a finite number");
+  expect(campaign("ts_unit.csv", "time_s,rudder_deg,heading_deg\n0,0,0\n1,-150,0\n"), "line 3, column rudder_deg",
+         "within +-90");
+  expect(campaign("ts_short.csv", "time_s,rudder_deg,heading_deg\n0,0,0\n1,5,0\n2,5,1\n"), "column time_s",
+         "yaw time constant");
+  expect(campaign("ts_ragged.csv", "time_s,rudder_deg,heading_deg\n0,0,0\n1,5\n"), "line 3", "3 cells");
 }
 
 TEST(BadInput, OffsetFaultsNameTheFileAndTheField) {

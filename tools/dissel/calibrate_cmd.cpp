@@ -94,10 +94,11 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
   actions.emplace_back(sub, [o]() {
     calibration::Campaign c = calibration::load_campaign(o->campaign_path);
     if (o->threads >= 0) c.threads = o->threads;
+    // The problem first: a fault in the data (make_problem's checks) leaves no folder behind.
+    const calibration::Problem problem = calibration::make_problem(c);
     std::error_code ec;
     std::filesystem::create_directories(o->out_dir, ec);
     if (ec) throw InputError(o->out_dir, "", "a folder that can be created", ec.message());
-    const calibration::Problem problem = calibration::make_problem(c);
     calibration::FitOptions fo = c.fit;
     if (!o->no_checkpoint) fo.checkpoint_path = o->checkpoint.empty() ? o->out_dir + "/checkpoint.json" : o->checkpoint;
     fo.progress = &std::cerr;

@@ -64,6 +64,7 @@ struct CaseSpec {
   // heading) that the simulated track is placed at.
   std::vector<double> sample_time_s;
   double x0_m = 0, y0_m = 0;
+  std::string file;  // time series: the CSV it was read from (errors name it)
   std::vector<QuantitySpec> quantities;
 };
 
