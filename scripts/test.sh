@@ -34,8 +34,10 @@ cmake --build build-sanitize -j"$jobs"
 # derivatives through every step, minutes under ASan); the code they exercise is the same as
 # that of the hull, captive and inverse tests that do run here. Also left out: the tests
 # named *Flow5514* (symmetry, energy and step convergence of the full 5514 hull, 600 s runs
-# and whole-versus-half solves: their point is the full mesh).
-slow_under_asan='Flow5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging'
+# and whole-versus-half solves: their point is the full mesh). And the two repeated-trial
+# statistics (InverseCoverage: 50 inversions; Twin.Kvlcc2*: 60 fits): their point is the
+# count of draws, and the code they run is that of the single inversions and fits here.
+slow_under_asan='Flow5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging|InverseCoverage\.|Twin\.Kvlcc2'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 
