@@ -746,6 +746,147 @@ Ship ship_with_constants(const Campaign& c, const std::vector<double>& theta) {
   return s;
 }
 
+ModelParameters<double> parameters_with_constants(const Campaign& c, const ModelParameters<double>& base,
+                                                  const std::vector<double>& theta) {
+  ModelParameters<double> params = base;
+  for (std::size_t k = 0; k < c.targets.size() && k < theta.size(); ++k) {
+    const ConstantTarget& t = c.targets[k];
+    if (t.kind == ConstantTarget::Kind::kSlipstream) params.slipstream_factor = theta[k];
+    if (t.kind == ConstantTarget::Kind::kCrossFlow) params.hull_cross_flow_drag = theta[k];
+    if (t.kind == ConstantTarget::Kind::kLiftFraction) params.hull_lift_fraction = theta[k];
+    if (t.kind == ConstantTarget::Kind::kHullBlocking) {
+      params.hull_blocking[std::size_t(t.index)] = theta[k];
+      params.hull_blocking_terms = std::max(params.hull_blocking_terms, t.index + 1);
+    }
+    if (t.kind == ConstantTarget::Kind::kRudderBlocking) {
+      params.rudder_blocking[std::size_t(t.index)] = theta[k];
+      params.rudder_blocking_terms = std::max(params.rudder_blocking_terms, t.index + 1);
+    }
+  }
+  return params;
+}
+
+ConstantsUncertainty read_constants_uncertainty(const std::string& summary_path, const std::string& ship_path) {
+  ConstantsUncertainty u;
+  u.source = summary_path;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(summary_path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(summary_path, "", "the summary.json of dissel calibrate", std::string("no JSON: ") + e.what());
+  }
+  const auto field = [&](const nlohmann::json& o, const std::string& key, const std::string& where) -> const nlohmann::json& {
+    if (!o.is_object() || !o.contains(key))
+      throw InputError(summary_path, where, "the field \"" + key + "\" of a dissel calibrate summary", "none");
+    return o.at(key);
+  };
+  const nlohmann::json& status = field(j, "status", "/status");
+  const bool accepted = j.value("accept_budget_exhausted", false);
+  if (!status.is_string() || !(status == "converged" || (status == "budget_exhausted" && accepted)))
+    throw InputError(summary_path, "/status", "a converged calibration (or an exhausted budget the campaign accepted)",
+                     status.dump());
+  const nlohmann::json& constants = field(j, "constants", "/constants");
+  if (!constants.is_array() || constants.empty())
+    throw InputError(summary_path, "/constants", "a non-empty array of constants", constants.dump().substr(0, 60));
+  u.campaign.source = summary_path;
+  u.campaign.ship_path = std::filesystem::absolute(ship_path).lexically_normal().string();
+  try {
+    u.campaign.ship_json = nlohmann::json::parse(read_file(ship_path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(ship_path, "", "a ship file (JSON)", std::string("no JSON: ") + e.what());
+  }
+  u.campaign.ship = load_ship(ship_path);
+  const std::size_t p = constants.size();
+  for (std::size_t k = 0; k < p; ++k) {
+    const std::string where = "/constants/" + std::to_string(k);
+    const nlohmann::json& name = field(constants[k], "name", where);
+    const nlohmann::json& value = field(constants[k], "calibrated_value", where);
+    if (!name.is_string()) throw InputError(summary_path, where + "/name", "a constant's name", name.dump());
+    if (!value.is_number()) throw InputError(summary_path, where + "/calibrated_value", "a number", value.dump());
+    u.names.push_back(name.get<std::string>());
+    u.theta.push_back(value.get<double>());
+    const nlohmann::json se = constants[k].value("standard_error", nlohmann::json(nullptr));
+    const bool fitted = se.is_number() && !constants[k].value("no_effect", false) && constants[k].value("identifiable", true);
+    u.standard_error.push_back(fitted ? std::max(0.0, se.get<double>()) : 0.0);
+    ConstantSpec spec;
+    spec.name = u.names.back();
+    spec.start = u.theta.back();
+    u.campaign.constants.push_back(spec);
+    u.campaign.targets.push_back(parse_constant_name(u.names.back(), u.campaign.ship_json, summary_path, where + "/name"));
+  }
+  u.covariance = Eigen::MatrixXd::Zero(Eigen::Index(p), Eigen::Index(p));
+  const nlohmann::json corr = j.value("correlation", nlohmann::json(nullptr));
+  for (std::size_t a = 0; a < p; ++a)
+    for (std::size_t b = 0; b < p; ++b) {
+      double r = a == b ? 1.0 : 0.0;
+      if (a != b && corr.is_array() && corr.size() == p && corr[a].is_array() && corr[a].size() == p && corr[a][b].is_number())
+        r = corr[a][b].get<double>();
+      u.covariance(Eigen::Index(a), Eigen::Index(b)) = r * u.standard_error[a] * u.standard_error[b];
+    }
+  return u;
+}
+
+ConstantsUncertainty constants_uncertainty(const Campaign& c, const FitResult& r) {
+  ConstantsUncertainty u;
+  u.source = c.source;
+  u.campaign = c;
+  u.theta = calibrated_theta(r);
+  u.campaign.ship = ship_with_constants(c, u.theta);
+  const std::size_t p = u.theta.size();
+  u.covariance = Eigen::MatrixXd::Zero(Eigen::Index(p), Eigen::Index(p));
+  for (std::size_t k = 0; k < p; ++k) {
+    u.names.push_back(r.constants[k].name);
+    const bool fitted = r.constants[k].standard_error && !r.constants[k].no_effect && r.constants[k].identifiable;
+    u.standard_error.push_back(fitted ? *r.constants[k].standard_error : 0.0);
+  }
+  if (r.covariance.rows() >= Eigen::Index(p))
+    for (std::size_t a = 0; a < p; ++a)
+      for (std::size_t b = 0; b < p; ++b)
+        if (u.standard_error[a] > 0 && u.standard_error[b] > 0)
+          u.covariance(Eigen::Index(a), Eigen::Index(b)) = r.covariance(Eigen::Index(a), Eigen::Index(b));
+  return u;
+}
+
+std::vector<std::optional<double>> measure_standard_deviations(
+    const ConstantsUncertainty& u, const SimulationModel& model,
+    const std::function<std::vector<std::optional<double>>(const SimulationModel&, const ModelParameters<double>&)>& measures) {
+  const std::size_t p = u.theta.size();
+  const std::vector<std::optional<double>> centre = measures(model, parameters_with_constants(u.campaign, model.parameters, u.theta));
+  const std::size_t m = centre.size();
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(p));
+  std::vector<bool> defined(m, true);
+  for (std::size_t i = 0; i < m; ++i) defined[i] = centre[i].has_value();
+  for (std::size_t k = 0; k < p; ++k) {
+    const double h = u.standard_error[k];
+    if (!(h > 0)) continue;  // not fitted: no uncertainty carried
+    std::vector<std::optional<double>> side[2];
+    for (int s = 0; s < 2; ++s) {
+      std::vector<double> theta = u.theta;
+      theta[k] += s == 0 ? h : -h;
+      if (has_pointer_targets(u.campaign)) {
+        const SimulationModel perturbed = build_simulation_model(ship_with_constants(u.campaign, theta));
+        side[s] = measures(perturbed, parameters_with_constants(u.campaign, perturbed.parameters, theta));
+      } else {
+        side[s] = measures(model, parameters_with_constants(u.campaign, model.parameters, theta));
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      if (i >= side[0].size() || i >= side[1].size() || !side[0][i] || !side[1][i]) {
+        defined[i] = false;
+        continue;
+      }
+      g(Eigen::Index(i), Eigen::Index(k)) = (*side[0][i] - *side[1][i]) / (2.0 * h);
+    }
+  }
+  std::vector<std::optional<double>> out(m);
+  for (std::size_t i = 0; i < m; ++i)
+    if (defined[i]) {
+      const Eigen::RowVectorXd gi = g.row(Eigen::Index(i));
+      out[i] = std::sqrt(std::max(0.0, double(gi * u.covariance * gi.transpose())));
+    }
+  return out;
+}
+
 Ship calibrated_ship(const Campaign& c, const FitResult& r, const std::string& made_by, const std::string& summary_file) {
   Ship ship = ship_with_constants(c, calibrated_theta(r));
   ship.notes.push_back("Calibrated by " + made_by + ": see " + summary_file + " for the intervals.");
@@ -928,21 +1069,7 @@ Problem make_problem(const Campaign& c) {
     }
     // The fitted constants of ModelParameters, over the model's own.
     SimulationModel const& m = *model;
-    ModelParameters<double> params = m.parameters;
-    for (std::size_t k = 0; k < c.targets.size(); ++k) {
-      const ConstantTarget& t = c.targets[k];
-      if (t.kind == ConstantTarget::Kind::kSlipstream) params.slipstream_factor = theta[k];
-      if (t.kind == ConstantTarget::Kind::kCrossFlow) params.hull_cross_flow_drag = theta[k];
-      if (t.kind == ConstantTarget::Kind::kLiftFraction) params.hull_lift_fraction = theta[k];
-      if (t.kind == ConstantTarget::Kind::kHullBlocking) {
-        params.hull_blocking[std::size_t(t.index)] = theta[k];
-        params.hull_blocking_terms = std::max(params.hull_blocking_terms, t.index + 1);
-      }
-      if (t.kind == ConstantTarget::Kind::kRudderBlocking) {
-        params.rudder_blocking[std::size_t(t.index)] = theta[k];
-        params.rudder_blocking_terms = std::max(params.rudder_blocking_terms, t.index + 1);
-      }
-    }
+    const ModelParameters<double> params = parameters_with_constants(c, m.parameters, theta);
     std::vector<std::string> failures(c.cases.size());
     parallel_for(c.cases.size(), c.threads, [&](std::size_t i) {
       try {

@@ -23,11 +23,15 @@
 #include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/manoeuvres/measures.h"
 #include "support/hull_test_ships.h"
 #include "support/test_util.h"
 
 namespace dissel::calibration {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 // Portable standard normal draws (Box-Muller on raw 64-bit draws).
 struct Normal {
@@ -209,6 +213,23 @@ TEST(Twin, Kvlcc2RecoversSlipstreamAndRudderBlockingWithinIntervals) {
   Normal noise(2024);
   const int draws = 60;
   int hits = 0;
+  // The unseen manoeuvre: a 20/20 zigzag's first overshoot.
+  const SimulationModel base_model = build_simulation_model(c.ship);
+  auto overshoot = [&](const SimulationModel& m, const ModelParameters<double>& params) {
+    ManoeuvreSetup setup;
+    setup.approach_speed_m_s = 1.1725;
+    setup.duration_s = 60;
+    setup.integrator.time_step_s = 0.1;
+    setup.output_interval_s = 0.25;
+    const ManoeuvreRun run = run_zigzag(m, params, setup, 20 * kPi / 180, 20 * kPi / 180);
+    if (!run.result.completed) return std::vector<std::optional<double>>(1);
+    return std::vector<std::optional<double>>{
+        zigzag_measures(track_samples(run.result), run.execute_time_s, 20 * kPi / 180, 20 * kPi / 180, "twin").first_overshoot_rad};
+  };
+  const std::vector<std::optional<double>> truth_overshoot =
+      overshoot(base_model, parameters_with_constants(c, base_model.parameters, {1.8, 1.5}));
+  ASSERT_TRUE(truth_overshoot[0].has_value());
+  int predictions = 0, prediction_hits = 0;
   double se_sum = 0, s = 0, s2 = 0;
   FitOptions o = c.fit;
   for (int d = 0; d < draws; ++d) {
@@ -222,6 +243,16 @@ TEST(Twin, Kvlcc2RecoversSlipstreamAndRudderBlockingWithinIntervals) {
       ASSERT_TRUE(x.interval_low && x.interval_high) << x.name;
       hits += (*x.interval_low <= truth[k] && truth[k] <= *x.interval_high);
     }
+    // The prediction of a manoeuvre the fit did not see, with its interval from the constants'
+    // covariance (the predictions-with-intervals path of dissel turning and zigzag).
+    const ConstantsUncertainty u = constants_uncertainty(c, r);
+    const std::vector<std::optional<double>> sigma = measure_standard_deviations(u, base_model, overshoot);
+    const std::vector<std::optional<double>> predicted =
+        overshoot(base_model, parameters_with_constants(u.campaign, base_model.parameters, u.theta));
+    if (predicted[0] && sigma[0] && truth_overshoot[0]) {
+      ++predictions;
+      prediction_hits += std::abs(*predicted[0] - *truth_overshoot[0]) <= 1.96 * *sigma[0];
+    }
     se_sum += *r.constants[0].standard_error;
     s += r.constants[0].value;
     s2 += r.constants[0].value * r.constants[0].value;
@@ -233,6 +264,13 @@ TEST(Twin, Kvlcc2RecoversSlipstreamAndRudderBlockingWithinIntervals) {
       EXPECT_GE(*r.constants[1].interval_high, truth[1]);
     }
   }
+  // The prediction's 95 % interval of the unseen zigzag's overshoot in repeated trials.
+  ASSERT_EQ(predictions, draws);
+  const double predicted_coverage = double(prediction_hits) / predictions;
+  std::cout << "twin: the 95 % interval of the predicted 20/20 first overshoot (truth " << *truth_overshoot[0] * 180 / kPi
+            << " deg) holds the truth in " << 100 * predicted_coverage << " % of " << predictions << "\n";
+  EXPECT_GE(predicted_coverage, 0.90);
+  EXPECT_LE(predicted_coverage, 0.99);
   // 120 intervals at 95 % in repeated trials (issue 16: 90-98 % over at least 50 draws).
   const double coverage = double(hits) / (2.0 * draws);
   std::cout << "twin: the 95 % intervals hold the truth in " << 100 * coverage << " % of " << 2 * draws << "\n";

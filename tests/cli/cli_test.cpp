@@ -639,6 +639,27 @@ TEST_F(CliTest, CalibrateExitsNonZeroWhenTheBudgetRunsOut) {
   EXPECT_EQ(s["status"], "converged");
   EXPECT_EQ(s["stages"][0]["converged"], true);
   EXPECT_LT(s["stages"][0]["evaluations"].get<int>(), 400);
+
+  // Predictions with intervals from the calibration's covariance (issue 16).
+  r = dissel("turning full/ship-calibrated.json --speed-m-s 1.1725 --rudder-deg -35 --calibration full/summary.json --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json t = json_of(r);
+  const double td = t["tactical_diameter_lpp"].get<double>();
+  const Json band = t["intervals_95"]["tactical_diameter_lpp"];
+  ASSERT_TRUE(band.is_array()) << t.dump();
+  EXPECT_LT(band[0].get<double>(), td);
+  EXPECT_GT(band[1].get<double>(), td);
+  EXPECT_LT(band[1].get<double>() - band[0].get<double>(), 0.5 * td);
+  EXPECT_NE(t["interval_basis"].get<std::string>().find("not model error"), std::string::npos);
+  r = dissel("zigzag full/ship-calibrated.json --speed-m-s 1.1725 --rudder-deg 20 --heading-deg 20 --calibration full/summary.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("first overshoot"), std::string::npos);
+  EXPECT_NE(r.out.find("["), std::string::npos) << r.out;
+  // A summary of a fit that did not converge gives no intervals: refused, naming its status.
+  r = dissel("turning " + ship("kvlcc2-l7.json") + " --speed-m-s 1.1725 --rudder-deg -35 --calibration short/summary.json");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find("short/summary.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("budget_exhausted"), std::string::npos) << r.err;
 }
 
 }  // namespace dissel::test

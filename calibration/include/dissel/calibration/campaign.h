@@ -15,6 +15,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -129,6 +131,40 @@ Ship calibrated_ship(const Campaign& campaign, const FitResult& result, const st
 
 // The outputs of `dissel calibrate`.
 nlohmann::json summary_json(const Campaign& campaign, const Problem& problem, const FitResult& result);
+
+// ---- Predictions with intervals (issue 16) ------------------------------------------
+
+// The constants of a finished calibration and their covariance, read back from its
+// summary.json, on the calibrated ship: what a prediction needs to carry the constants'
+// uncertainty into its measures. Throws InputError naming the file and the field for a
+// summary that is not of a usable fit (status other than "converged", or an exhausted budget
+// it did not accept), or whose constants the ship does not have.
+struct ConstantsUncertainty {
+  Campaign campaign;  // the ship (the calibrated one, as given) and the constants' targets
+  std::vector<std::string> names;
+  std::vector<double> theta;           // the calibrated values
+  std::vector<double> standard_error;  // 0 for a constant without an interval (not fitted)
+  Eigen::MatrixXd covariance;          // of theta (the constants' block of the fit's)
+  std::string source;                  // the summary file
+};
+ConstantsUncertainty read_constants_uncertainty(const std::string& summary_path, const std::string& ship_path);
+// The same from a fit in memory: the campaign's ship with the calibrated constants, and the
+// constants' block of the fit's covariance.
+ConstantsUncertainty constants_uncertainty(const Campaign& campaign, const FitResult& result);
+
+// The model parameters with the constants theta in place, for the constants that are model
+// parameters (k_s, the cross-flow drag, the lift fraction, the blocking constants).
+ModelParameters<double> parameters_with_constants(const Campaign& campaign, const ModelParameters<double>& base,
+                                                  const std::vector<double>& theta);
+
+// Linearised standard deviations of measures from the constants' covariance: each measure
+// differentiated by central differences at +-1 standard error of each constant, then
+// sigma^2 = g^T C g. `measures` runs the manoeuvre on a model and returns its measures (an
+// empty optional where one is not reached: its sigma is empty too, as it is where any
+// perturbed run fails to reach it). Pointer constants rebuild the model per perturbation.
+std::vector<std::optional<double>> measure_standard_deviations(
+    const ConstantsUncertainty& u, const SimulationModel& model,
+    const std::function<std::vector<std::optional<double>>(const SimulationModel&, const ModelParameters<double>&)>& measures);
 std::string residuals_csv(const Campaign& campaign, const Problem& problem, const FitResult& result);
 
 }  // namespace dissel::calibration
