@@ -108,6 +108,16 @@ void round_trip(const char* name, const test::RoundTripCase& c, double max_rms_d
   EXPECT_GT(qrms, rms);
 }
 
+// The smooth random history of the KVLCC2 (orders +-15 deg, 200 s at 1 Hz, seed 11) sampled
+// with 0.5 m noise and three 20 m outliers (seed 13), once for the tests that share it.
+const test::RoundTripCase& smooth_case() {
+  static const test::RoundTripCase c = [] {
+    const ManoeuvreRun run = test::smooth_random_run(fx().model, test::kKvlcc2SpeedMs, 15.0, 200, 1.0, 11);
+    return run.result.completed ? test::sample_track(run, noise_m(), 3, 20.0, 13) : test::RoundTripCase{};
+  }();
+  return c;
+}
+
 TEST(InverseRoundTrip, Zigzag2020) {
   const auto& m = fx().model;
   const ManoeuvreRun run = test::zigzag_run(m, test::kKvlcc2SpeedMs, 20, 20, 200, 1.0, 10);
@@ -116,10 +126,8 @@ TEST(InverseRoundTrip, Zigzag2020) {
 }
 
 TEST(InverseRoundTrip, SmoothRandomHistory) {
-  const auto& m = fx().model;
-  const ManoeuvreRun run = test::smooth_random_run(m, test::kKvlcc2SpeedMs, 15.0, 200, 1.0, 11);
-  ASSERT_TRUE(run.result.completed);
-  round_trip("smooth random", test::sample_track(run, noise_m(), 3, 20.0, 13), kRudderRmsBoundDeg);
+  ASSERT_FALSE(smooth_case().track.time_s.empty());
+  round_trip("smooth random", smooth_case(), kRudderRmsBoundDeg);
 }
 
 // "Converged" means Ceres met its tolerance (issue 16): the default stall rule ends the
@@ -128,9 +136,8 @@ TEST(InverseRoundTrip, SmoothRandomHistory) {
 // shortcut has no solver and claims nothing.
 TEST(InverseRoundTrip, ConvergedOnlyWhereCeresMetItsTolerance) {
   const auto& m = fx().model;
-  const ManoeuvreRun run = test::smooth_random_run(m, test::kKvlcc2SpeedMs, 15.0, 200, 1.0, 11);
-  ASSERT_TRUE(run.result.completed);
-  const test::RoundTripCase c = test::sample_track(run, noise_m(), 3, 20.0, 13);
+  const test::RoundTripCase& c = smooth_case();
+  ASSERT_FALSE(c.track.time_s.empty());
   InverseOptions o = options();
   const InverseResult stalled = invert_track(m, m.parameters, c.track, o);
   o.stall_chi2 = 0;
@@ -256,9 +263,8 @@ TEST(InverseRoundTrip, HeldPriorAndAKnownStartRecoverAZigzag) {
 // initial sway and yaw rate no longer trade against each other (measured 2.3 -> 1.3 deg).
 TEST(InverseRoundTrip, SteadyStartSharpensTheStartOfASmoothHistory) {
   const auto& m = fx().model;
-  const ManoeuvreRun run = test::smooth_random_run(m, test::kKvlcc2SpeedMs, 15.0, 200, 1.0, 11);
-  ASSERT_TRUE(run.result.completed);
-  const test::RoundTripCase c = test::sample_track(run, noise_m(), 3, 20.0, 13);
+  const test::RoundTripCase& c = smooth_case();
+  ASSERT_FALSE(c.track.time_s.empty());
   InverseOptions o = options();
   const InverseResult steady = invert_track(m, m.parameters, c.track, o);
   o.steady_start = false;
