@@ -422,6 +422,13 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
   read_manoeuvre_setup(d, cs.setup, nullptr);
   int every = 1;
   if (auto v = d.optional("every")) every = v->integer(1, 1000000, "a sampling stride");
+  // +1: the file's rudder is positive to starboard, as dissel's (docs/frames.md); -1: to port.
+  double rudder_sign = 1.0;
+  if (auto v = d.optional("rudder_sign")) {
+    const double sign = v->number("+1 or -1");
+    if (sign != 1.0 && sign != -1.0) v->fail("+1 (rudder positive to starboard) or -1 (positive to port)");
+    rudder_sign = sign;
+  }
   const JsonValue ch = d["channels"];
   if (!ch.json().is_object() || ch.json().empty())
     ch.fail("an object of channels with their standard deviations, among " + key_list(time_series_channels()));
@@ -450,9 +457,16 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
     if (!(std::abs(rudder) <= 90.0))
       throw InputError(file, "line " + std::to_string(t.rows[i].line) + ", column rudder_deg",
                        "a rudder angle in degrees, within +-90", format_number(rudder));
-    cs.history_rudder_rad.push_back(rudder * kDeg);
+    cs.history_rudder_rad.push_back(rudder_sign * rudder * kDeg);
   }
   cs.file = file;
+  // The run starts from the measured state at the first sample: position and heading below,
+  // the velocities from u_m_s, v_m_s and yaw_rate_deg_s where the file has them (else the
+  // straight approach at the data set's speed), the rudder at its first angle.
+  if (t.has_column("u_m_s")) cs.setup.initial_u_m_s = t.optional_number(0, t.column("u_m_s"));
+  if (t.has_column("v_m_s")) cs.setup.initial_v_m_s = t.optional_number(0, t.column("v_m_s"));
+  if (t.has_column("yaw_rate_deg_s"))
+    if (const auto r = t.optional_number(0, t.column("yaw_rate_deg_s"))) cs.setup.initial_r_rad_s = *r * kDeg;
   if (std::abs(cs.history_time_s.front()) > 1e-9)
     throw InputError(file, "line " + std::to_string(t.rows[0].line) + ", column time_s", "a series that starts at 0 s", format_number(cs.history_time_s.front()));
   cs.setup.duration_s = cs.history_time_s.back();
@@ -677,7 +691,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       for (const char* k : kRunSetupKeys) keys.push_back(k);
     }
     if (type == "time_series") {
-      keys.insert(keys.end(), {"file", "channels", "every"});
+      keys.insert(keys.end(), {"file", "channels", "every", "rudder_sign"});
       for (const char* k : kRunSetupKeys) keys.push_back(k);
     }
     const JsonObject d = dv.object(std::span<const char* const>(keys.data(), keys.size()));

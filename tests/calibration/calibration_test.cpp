@@ -8,6 +8,7 @@
 #include <cmath>
 #include <algorithm>
 #include <array>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <filesystem>
@@ -834,6 +835,63 @@ TEST(CampaignFiles, The5514CampaignReproducesTheCommittedCalibratedShip) {
 
 // Time series (issue 16, Bad input): every fault names the file, the line and the column,
 // and nothing is fitted.
+// A time series cut from the middle of a manoeuvre (issue 16): the run starts from the
+// measured state at its first sample (position, heading, u, v, r, the rudder's angle), so
+// the model with the true constants reproduces the record; started from a straight approach
+// instead (no velocity columns) it does not. And rudder_sign -1 reads a port-positive rudder.
+TEST(TimeSeries, StartsFromTheMeasuredStateAtItsFirstSample) {
+  const Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7.json"));
+  const SimulationModel model = build_simulation_model(ship);
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.duration_s = 60;
+  setup.integrator.time_step_s = 0.02;
+  setup.output_interval_s = 0.5;
+  const ManoeuvreRun run = run_zigzag(model, model.parameters, setup, 20 * kPi / 180, 20 * kPi / 180);
+  ASSERT_TRUE(run.result.completed);
+  auto csv = [&](bool velocities, double sign) {
+    std::ostringstream o;
+    o << "time_s,rudder_deg,heading_deg,x_m,y_m" << (velocities ? ",u_m_s,v_m_s,yaw_rate_deg_s" : "") << "\n";
+    const double t0 = 25.0;  // mid-zigzag: turning, drifting, the rudder over
+    for (const SimulationRecord& r : run.result.records) {
+      if (r.time_s < t0 - 1e-9 || r.time_s > t0 + 30 + 1e-9) continue;
+      o << std::setprecision(12) << r.time_s - t0 << "," << sign * r.state(kRudder) * 180 / kPi << ","
+        << r.state(kYaw) * 180 / kPi << "," << r.state(kX) << "," << r.state(kY);
+      if (velocities) o << "," << r.state(kU) << "," << r.state(kV) << "," << r.state(kR) * 180 / kPi;
+      o << "\n";
+    }
+    return o.str();
+  };
+  auto rms_heading_residual = [&](const std::string& name, const std::string& text, const std::string& extra) {
+    const std::string file = write_temp(name, text);
+    const Campaign c = parse_campaign_text(
+        minimal_campaign(R"([{"name": "/forces/rudder/mmg/f_alpha", "lower": 1.5, "upper": 4.5, "start": 2.747}])",
+                         R"([{"type": "time_series", "name": "cut", "file": ")" + file +
+                             R"(", "speed_m_s": 1.1725, "time_step_s": 0.02, "output_interval_s": 0.5)" + extra +
+                             R"(, "channels": {"heading_deg": 0.5}}])"),
+        "ts.json", {});
+    const Problem p = make_problem(c);
+    const Prediction pr = p.predict({ship.forces.rudder.mmg.f_alpha});
+    EXPECT_TRUE(pr.ok) << pr.message;
+    double sum = 0;
+    for (std::size_t i = 0; i < p.measurements.size(); ++i) sum += std::pow(pr.values[i] - p.measurements[i].measured, 2);
+    return std::sqrt(sum / double(p.measurements.size()));
+  };
+  const double with_state = rms_heading_residual("ts_state.csv", csv(true, 1.0), "");
+  const double straight = rms_heading_residual("ts_straight.csv", csv(false, 1.0), "");
+  const double port = rms_heading_residual("ts_port.csv", csv(true, -1.0), R"(, "rudder_sign": -1)");
+  std::cout << "heading residual RMS: from the measured state " << with_state << " deg, from a straight approach "
+            << straight << " deg, port-positive file " << port << " deg\n";
+  EXPECT_LT(with_state, 0.5);  // measured 0.21 deg: the roll and heave, and the rudder between its 2 Hz samples, are not in the file
+  EXPECT_GT(straight, 5 * with_state);
+  EXPECT_NEAR(port, with_state, 1e-9);
+  // A rudder_sign other than +-1 is refused.
+  expect_input_error(minimal_campaign(R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])",
+                                      R"([{"type": "time_series", "file": ")" + write_temp("ts_s.csv", csv(true, 1.0)) +
+                                          R"(", "speed_m_s": 1.1725, "rudder_sign": 2, "channels": {"heading_deg": 0.5}}])"),
+                     "+1 (rudder positive to starboard) or -1");
+}
+
 TEST(BadInput, TimeSeriesFaultsNameTheFileLineAndColumn) {
   const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
   auto campaign = [&](const std::string& name, const std::string& csv) {

@@ -18,11 +18,16 @@ double approach_rps(const SimulationModel& model, const ModelParameters<double>&
 
 ManoeuvreRun run(const SimulationModel& model, const ModelParameters<double>& params,
                  const ManoeuvreSetup& setup, RudderProgram& rudder, double execute_time,
-                 double duration, std::function<bool(const SimulationRecord&)> stop_after = {}) {
+                 double duration, std::function<bool(const SimulationRecord&)> stop_after = {},
+                 double initial_rudder_rad = 0.0) {
   ManoeuvreRun out;
   SimulationSetup s;
   s.stop_after = std::move(stop_after);
   s.initial_state = rest_state(model, setup.approach_speed_m_s, setup.initial_heading_rad);
+  if (setup.initial_u_m_s) s.initial_state(kU) = *setup.initial_u_m_s;
+  if (setup.initial_v_m_s) s.initial_state(kV) = *setup.initial_v_m_s;
+  if (setup.initial_r_rad_s) s.initial_state(kR) = *setup.initial_r_rad_s;
+  s.initial_state(kRudder) = initial_rudder_rad;
   s.propeller_rps = approach_rps(model, params, setup, out.propeller_rps_solved);
   s.duration_s = duration;
   s.output_interval_s = setup.output_interval_s;
@@ -63,8 +68,9 @@ ManoeuvreRun run_zigzag(const SimulationModel& model, const ModelParameters<doub
 ManoeuvreRun run_rudder_history(const SimulationModel& model, const ModelParameters<double>& params,
                                 const ManoeuvreSetup& setup, std::vector<double> time_s,
                                 std::vector<double> rudder_rad) {
+  const double first = rudder_rad.empty() ? 0.0 : rudder_rad.front();
   TabulatedRudder rudder(std::move(time_s), std::move(rudder_rad));
-  return run(model, params, setup, rudder, 0.0, setup.duration_s);
+  return run(model, params, setup, rudder, 0.0, setup.duration_s, {}, first);
 }
 
 std::vector<TrackSample> track_samples(const SimulationResult& result) {

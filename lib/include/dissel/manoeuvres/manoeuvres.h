@@ -25,6 +25,10 @@ struct ManoeuvreSetup {
   // changed by more than this since the execute (e.g. a little over 180 deg when only the
   // advance, transfer and tactical diameter are wanted). Unset: the whole duration.
   std::optional<double> stop_after_heading_change_rad;
+  // The first state's velocities where they are known (a run that starts from a measured
+  // state, e.g. a time series cut from a manoeuvre); unset: the straight approach,
+  // u = approach speed, v = r = 0.
+  std::optional<double> initial_u_m_s, initial_v_m_s, initial_r_rad_s;
 };
 
 struct ManoeuvreRun {
@@ -40,7 +44,8 @@ ManoeuvreRun run_turning(const SimulationModel& model, const ModelParameters<dou
 // positive `rudder_rad`.
 ManoeuvreRun run_zigzag(const SimulationModel& model, const ModelParameters<double>& params,
                         const ManoeuvreSetup& setup, double rudder_rad, double check_rad);
-// A rudder history (time from the start of the run, angle); no approach phase.
+// A rudder history (time from the start of the run, angle); no approach phase. The rudder
+// starts at the history's first angle (a measured rudder angle, not an order from amidships).
 ManoeuvreRun run_rudder_history(const SimulationModel& model, const ModelParameters<double>& params,
                                 const ManoeuvreSetup& setup, std::vector<double> time_s,
                                 std::vector<double> rudder_rad);
