@@ -783,53 +783,40 @@ ModelParameters<double> parameters_with_constants(const Campaign& c, const Model
 ConstantsUncertainty read_constants_uncertainty(const std::string& summary_path, const std::string& ship_path) {
   ConstantsUncertainty u;
   u.source = summary_path;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(summary_path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(summary_path, "", "the summary.json of dissel calibrate", std::string("no JSON: ") + e.what());
-  }
-  const auto field = [&](const nlohmann::json& o, const std::string& key, const std::string& where) -> const nlohmann::json& {
-    if (!o.is_object() || !o.contains(key))
-      throw InputError(summary_path, where, "the field \"" + key + "\" of a dissel calibrate summary", "none");
-    return o.at(key);
+  const JsonDocument doc = read_json_document(summary_path);
+  // A summary has many keys (summary_json): members are looked up, not checked against a list.
+  const auto member = [](const JsonValue& o, const std::string& key) {
+    if (!o.json().is_object() || !o.json().contains(key)) o.fail("an object of dissel calibrate's summary with \"" + key + "\"");
+    return JsonValue(o.document(), o.json().at(key), o.pointer() + "/" + json_pointer_token(key));
   };
-  const nlohmann::json& status = field(j, "status", "/status");
-  const bool accepted = j.value("accept_budget_exhausted", false);
-  if (!status.is_string() || !(status == "converged" || (status == "budget_exhausted" && accepted)))
-    throw InputError(summary_path, "/status", "a converged calibration (or an exhausted budget the campaign accepted)",
-                     status.dump());
-  const nlohmann::json& constants = field(j, "constants", "/constants");
-  if (!constants.is_array() || constants.empty())
-    throw InputError(summary_path, "/constants", "a non-empty array of constants", constants.dump().substr(0, 60));
+  const JsonValue root = doc.root();
+  const JsonValue status = member(root, "status");
+  const bool accepted = root.json().value("accept_budget_exhausted", false);
+  if (!status.json().is_string() || !constants_usable(status.json().get<std::string>(), accepted))
+    status.fail("a converged calibration (or an exhausted budget the campaign accepted)");
+  const std::vector<JsonValue> constants = member(root, "constants").array("an array of the fitted constants");
+  if (constants.empty()) member(root, "constants").fail("a non-empty array of the fitted constants");
   u.campaign.source = summary_path;
   u.campaign.ship_path = std::filesystem::absolute(ship_path).lexically_normal().string();
-  try {
-    u.campaign.ship_json = nlohmann::json::parse(read_file(ship_path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(ship_path, "", "a ship file (JSON)", std::string("no JSON: ") + e.what());
-  }
-  u.campaign.ship = load_ship(ship_path);
+  u.campaign.ship = load_ship(ship_path);  // checks the file, so the parse below cannot fail
+  u.campaign.ship_json = nlohmann::json::parse(read_file(ship_path));
   const std::size_t p = constants.size();
-  for (std::size_t k = 0; k < p; ++k) {
-    const std::string where = "/constants/" + std::to_string(k);
-    const nlohmann::json& name = field(constants[k], "name", where);
-    const nlohmann::json& value = field(constants[k], "calibrated_value", where);
-    if (!name.is_string()) throw InputError(summary_path, where + "/name", "a constant's name", name.dump());
-    if (!value.is_number()) throw InputError(summary_path, where + "/calibrated_value", "a number", value.dump());
-    u.names.push_back(name.get<std::string>());
-    u.theta.push_back(value.get<double>());
-    const nlohmann::json se = constants[k].value("standard_error", nlohmann::json(nullptr));
-    const bool fitted = se.is_number() && !constants[k].value("no_effect", false) && constants[k].value("identifiable", true);
-    u.standard_error.push_back(fitted ? std::max(0.0, se.get<double>()) : 0.0);
+  for (const JsonValue& k : constants) {
+    const JsonValue name = member(k, "name");
+    u.names.push_back(name.non_empty_string("a constant's name"));
+    u.theta.push_back(member(k, "calibrated_value").number("the constant's calibrated value"));
+    const nlohmann::json& o = k.json();
+    const bool fitted = o.value("standard_error", nlohmann::json(nullptr)).is_number() && !o.value("no_effect", false) &&
+                        o.value("identifiable", true);
+    u.standard_error.push_back(fitted ? std::max(0.0, o["standard_error"].get<double>()) : 0.0);
     ConstantSpec spec;
     spec.name = u.names.back();
     spec.start = u.theta.back();
     u.campaign.constants.push_back(spec);
-    u.campaign.targets.push_back(parse_constant_name(u.names.back(), u.campaign.ship_json, summary_path, where + "/name"));
+    u.campaign.targets.push_back(parse_constant_name(u.names.back(), u.campaign.ship_json, summary_path, name.pointer()));
   }
   u.covariance = Eigen::MatrixXd::Zero(Eigen::Index(p), Eigen::Index(p));
-  const nlohmann::json corr = j.value("correlation", nlohmann::json(nullptr));
+  const nlohmann::json corr = root.json().value("correlation", nlohmann::json(nullptr));
   for (std::size_t a = 0; a < p; ++a)
     for (std::size_t b = 0; b < p; ++b) {
       double r = a == b ? 1.0 : 0.0;

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <random>
 
@@ -49,16 +48,13 @@ const Truth& truth() {
 
 struct Tally {
   int inside = 0, total = 0;
-  int bin_in[13] = {0}, bin_n[13] = {0};
   double width_deg = 0, rms_deg = 0;
 };
 
 void one_draw(unsigned seed, const InverseOptions& o, Tally& tally) {
   const Truth& tr = truth();
-  const double actual = std::getenv("DISSEL_COVERAGE_ACTUAL") ? std::atof(std::getenv("DISSEL_COVERAGE_ACTUAL")) : kNoise;
-  const test::RoundTripCase c = test::sample_track(tr.run, actual, 0, 0.0, seed);
+  const test::RoundTripCase c = test::sample_track(tr.run, kNoise, 0, 0.0, seed);
   const InverseResult r = invert_track(tr.model, tr.model.parameters, c.track, o);
-  if (std::getenv("DISSEL_COVERAGE_VERBOSE")) std::cout << "weight " << r.smoothing_weight << " status " << r.status << " knots " << r.knot_time_s.size() << " spacing " << r.knot_spacing_s << " step " << r.time_step_s << " iterations " << r.iterations << " " << r.termination << "\n";
   RudderKnots mid, lo, hi;
   mid.t0 = lo.t0 = hi.t0 = r.knot_time_s.front();
   mid.spacing = lo.spacing = hi.spacing = r.knot_spacing_s;
@@ -68,8 +64,6 @@ void one_draw(unsigned seed, const InverseOptions& o, Tally& tally) {
     if (t < 10.0 || t > 100.0) continue;
     const double d = c.true_rudder[i];
     tally.inside += (d >= lo.at(t) && d <= hi.at(t)) ? 1 : 0;
-    tally.bin_in[int(t / 10)] += (d >= lo.at(t) && d <= hi.at(t)) ? 1 : 0;
-    tally.bin_n[int(t / 10)] += 1;
     ++tally.total;
     tally.width_deg += (hi.at(t) - lo.at(t)) / kInvDeg;
     tally.rms_deg += std::pow((mid.at(t) - d) / kInvDeg, 2);
@@ -81,19 +75,13 @@ TEST(InverseCoverage, NinetyFivePercentBandInRepeatedTrials) {
   o.approach_speed_m_s = kSpeed;
   o.noise_m = kNoise;
   o.num_threads = 1;
-  if (const char* w = std::getenv("DISSEL_COVERAGE_WEIGHT")) o.smoothing_weight = std::atof(w);
-  if (const char* w = std::getenv("DISSEL_COVERAGE_STEP")) o.time_step_s = std::atof(w);
-  if (const char* w = std::getenv("DISSEL_COVERAGE_KNOTS")) o.knot_spacing_s = std::atof(w);
-  int draws = 50;
-  if (const char* n = std::getenv("DISSEL_COVERAGE_DRAWS")) draws = std::atoi(n);
+  constexpr int draws = 50;
   Tally tally;
   for (int d = 0; d < draws; ++d) one_draw(1000u + unsigned(d), o, tally);
   const double coverage = double(tally.inside) / tally.total;
   std::cout << "coverage " << 100 * coverage << " % over " << draws << " draws (" << tally.total
             << " times), mean band width " << tally.width_deg / tally.total << " deg, rudder RMS error "
             << std::sqrt(tally.rms_deg / tally.total) << " deg\n";
-  if (std::getenv("DISSEL_COVERAGE_VERBOSE"))
-    for (int b = 1; b <= 10; ++b) std::cout << "  " << 10 * b << " s: " << 100.0 * tally.bin_in[b] / std::max(1, tally.bin_n[b]) << " %\n";
   EXPECT_GE(coverage, 0.90);
   EXPECT_LE(coverage, 0.98);
 }

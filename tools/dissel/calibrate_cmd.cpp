@@ -74,11 +74,6 @@ void print_summary(const calibration::Campaign& c, const calibration::FitResult&
                         "optimizer.accept_budget_exhausted to use the best point found\n");
 }
 
-// The fit's constants may be written into a ship: converged, or stopped on a budget the
-// campaign accepts.
-bool usable(const calibration::Campaign& c, const calibration::FitResult& r) {
-  return r.status == "converged" || (r.status == "budget_exhausted" && c.fit.accept_budget_exhausted);
-}
 
 }  // namespace
 
@@ -105,7 +100,7 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     const calibration::FitResult r = calibration::fit(problem, fo, c.source);
     write_file_atomic(o->out_dir + "/summary.json", calibration::summary_json(c, problem, r).dump(2) + "\n");
     write_file_atomic(o->out_dir + "/residuals.csv", calibration::residuals_csv(c, problem, r));
-    if (usable(c, r)) {
+    if (calibration::constants_usable(r.status, c.fit.accept_budget_exhausted)) {
       // A constant with no effect on any measurement keeps its start (calibration::calibrated_theta);
       // the data-set offsets are not the ship's (the notes say so).
       const Ship ship = calibration::calibrated_ship(c, r, "dissel calibrate " + o->campaign_path, "summary.json");
@@ -114,7 +109,7 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     if (!fo.checkpoint_path.empty() && !o->keep_checkpoint && r.status == "converged")
       std::filesystem::remove(fo.checkpoint_path, ec);
     print_summary(c, r);
-    return usable(c, r) ? 0 : 3;
+    return calibration::constants_usable(r.status, c.fit.accept_budget_exhausted) ? 0 : 3;
   });
 }
 

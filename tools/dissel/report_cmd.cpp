@@ -764,7 +764,7 @@ int run_report(const ReportOptions& o) {
       calibration_json = calibration::summary_json(*cal, problem, r);
       write_file_atomic((staging.dir() / "calibration-residuals.csv").string(), calibration::residuals_csv(*cal, problem, r));
       for (const std::string& w : r.warnings) warnings.push_back("Calibration: " + w + ".");
-      if (r.status == "converged" || (r.status == "budget_exhausted" && cal->fit.accept_budget_exhausted)) {
+      if (calibration::constants_usable(r.status, cal->fit.accept_budget_exhausted)) {
         // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
         const std::vector<double> theta = calibration::calibrated_theta(r);
         ship = calibration::calibrated_ship(*cal, r, "dissel report (calibration " + c.calibration_file + ")", "report.json (/calibration)");

@@ -435,17 +435,36 @@ struct LinearisedPrediction {
   double rms = 0;
   bool ok = false;
 };
+// The linearised fit's Gauss-Newton normal equations at smoothing weight w, factorised
+// (sparse LDL^T): H(w) = H_fixed + (w / w0)^2 H_smooth and g(w) likewise, bounds left out.
+// What predict(), log_evidence() and the band's bias probe share.
+struct NormalEquations {
+  double c2 = 0;  // (w / w0)^2
+  Eigen::VectorXd g;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool ok = false;
+  NormalEquations(const LinearisedFit& f, double w) : c2((w / f.weight) * (w / f.weight)) {
+    Eigen::SparseMatrix<double> h = f.h_fixed + c2 * f.h_smooth;
+    // A whisper of Levenberg damping keeps the factorisation defined where a direction is flat.
+    for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
+    ldlt.compute(h);
+    g = f.g_fixed + c2 * f.g_smooth;
+    ok = ldlt.info() == Eigen::Success;
+  }
+  // H^-1 g (the step is its negative); empty where it cannot be formed.
+  std::optional<Eigen::VectorXd> solve_g() const {
+    if (!ok) return std::nullopt;
+    Eigen::VectorXd x = ldlt.solve(g);
+    if (ldlt.info() != Eigen::Success || !x.allFinite()) return std::nullopt;
+    return x;
+  }
+};
+
 LinearisedPrediction predict(const LinearisedFit& f, double w) {
-  const double c2 = (w / f.weight) * (w / f.weight);
-  Eigen::SparseMatrix<double> h = f.h_fixed + c2 * f.h_smooth;
-  // A whisper of Levenberg damping keeps the factorisation defined where a direction is flat.
-  for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
   LinearisedPrediction out;
-  if (ldlt.info() != Eigen::Success) return out;
-  const Eigen::VectorXd step = ldlt.solve(-(f.g_fixed + c2 * f.g_smooth));
-  if (ldlt.info() != Eigen::Success || !step.allFinite()) return out;
-  const Eigen::VectorXd r = f.r_pos + f.j_pos * step;
+  const std::optional<Eigen::VectorXd> hg = NormalEquations(f, w).solve_g();
+  if (!hg) return out;
+  const Eigen::VectorXd r = f.r_pos - f.j_pos * *hg;
   out.rms = r.size() > 0 ? std::sqrt(r.squaredNorm() / double(r.size())) : 0.0;
   out.ok = true;
   return out;
@@ -462,16 +481,11 @@ constexpr double kBiasProbe = 0.25;
 // N(0, (w^2 D^T D)^-1) on the range of D^T (improper along its null space: a constant
 // angle and a constant rate, whatever w), whence its normalisation w^rank.
 std::optional<double> log_evidence(const LinearisedFit& f, double w) {
-  const double c2 = (w / f.weight) * (w / f.weight);
-  Eigen::SparseMatrix<double> h = f.h_fixed + c2 * f.h_smooth;
-  for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
-  if (ldlt.info() != Eigen::Success) return std::nullopt;
-  const Eigen::VectorXd g = f.g_fixed + c2 * f.g_smooth;
-  const Eigen::VectorXd step = ldlt.solve(g);
-  if (ldlt.info() != Eigen::Success || !step.allFinite()) return std::nullopt;
-  const double chi2 = f.chi2_fixed + c2 * f.chi2_smooth - g.dot(step);
-  const Eigen::VectorXd dd = ldlt.vectorD();
+  const NormalEquations ne(f, w);
+  const std::optional<Eigen::VectorXd> hg = ne.solve_g();
+  if (!hg) return std::nullopt;
+  const double chi2 = f.chi2_fixed + ne.c2 * f.chi2_smooth - ne.g.dot(*hg);
+  const Eigen::VectorXd dd = ne.ldlt.vectorD();
   double logdet = 0;
   for (int i = 0; i < dd.size(); ++i) {
     if (!(dd(i) > 0)) return std::nullopt;
@@ -1534,15 +1548,9 @@ InverseResult invert_track(const SimulationModel& model, const ModelParameters<d
         // precision is then a sixteenth, and for a smooth history the bias, which scales
         // with it, mostly gone. The band adds it to the posterior variance.
         out.rudder_bias_rad.assign(std::size_t(nk), 0.0);
-        if (const std::optional<LinearisedFit> lin = linearise(weight)) {
-          const double c2 = kBiasProbe * kBiasProbe;
-          Eigen::SparseMatrix<double> h = lin->h_fixed + c2 * lin->h_smooth;
-          for (int i = 0; i < h.rows(); ++i) h.coeffRef(i, i) += 1e-9 * (1.0 + h.coeff(i, i));
-          Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
-          const Eigen::VectorXd b = ldlt.solve(lin->g_fixed + c2 * lin->g_smooth);
-          if (ldlt.info() == Eigen::Success && b.allFinite())
-            for (int k = 0; k < nk; ++k) out.rudder_bias_rad[std::size_t(k)] = std::min(std::abs(b(k)), 2 * s.max_angle);
-        }
+        if (const std::optional<LinearisedFit> lin = linearise(weight))
+          if (const std::optional<Eigen::VectorXd> b = NormalEquations(*lin, kBiasProbe * weight).solve_g())
+            for (int k = 0; k < nk; ++k) out.rudder_bias_rad[std::size_t(k)] = std::min(std::abs((*b)(k)), 2 * s.max_angle);
       } else {
         out.warnings.push_back("the covariance could not be computed (the Jacobian is rank deficient): the rudder "
                                "history is not determined by this track; the band spans the whole rudder range");

@@ -204,6 +204,13 @@ struct FitResult {
 // ...) for a fault, then fits. Never throws for a failing model: that is a result.
 FitResult fit(const Problem& problem, const FitOptions& options, const std::string& source);
 
+// Whether a fit's constants may be used (written into a ship, carried into a prediction's
+// intervals): its status is "converged", or "budget_exhausted" with the campaign accepting
+// that (FitOptions::accept_budget_exhausted).
+inline bool constants_usable(const std::string& status, bool accept_budget_exhausted) {
+  return status == "converged" || (status == "budget_exhausted" && accept_budget_exhausted);
+}
+
 // The constants to write into a calibrated model: the optimum, except that a constant with
 // no effect on any measurement (ConstantResult::no_effect) keeps its start, since the
 // optimiser's value of it means nothing. Offsets are not among them: they belong to the data.
