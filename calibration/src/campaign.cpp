@@ -15,6 +15,7 @@
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/inverse/inverse.h"
+#include "dissel/io/captive_table.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/json_reader.h"
 #include "dissel/io/ship_file.h"
@@ -333,35 +334,24 @@ void read_captive(const JsonObject& d, const DatasetContext& ctx, const std::fil
     for (const JsonValue& e : v->array("an array of run names to use")) only.insert(e.non_empty_string("a run name"));
 
   const std::size_t first_case = c.cases.size();
-  const CsvTable t = read_csv(file);
-  const int run_col = t.column("run"), beta_col = t.column("beta_deg"), delta_col = t.column("delta_deg"),
-            heel_col = t.column("heel_deg"), speed_col = t.column("speed_kn");
+  const CaptiveTable table = read_captive_table(file, limit_deg, c.ship.particulars.length_pp_m,
+                                                "the data set's max_rudder_deg");
+  const CsvTable& t = table.csv;
   std::vector<int> comp_col;
   for (const std::string& k : components) comp_col.push_back(t.column(k));
-  if (t.rows.empty()) throw InputError(file, "", "at least one captive run", "no rows");
   std::set<std::string> seen;
   std::size_t used = 0;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& row = t.rows[i];
-    const std::string where = "line " + std::to_string(row.line) + ", column ";
-    const std::string run = row.cells[std::size_t(run_col)];
-    if (run.empty()) throw InputError(file, where + "run", "a run name", "an empty cell");
-    if (!seen.insert(run).second) throw InputError(file, where + "run", "each run once", "run " + quoted(run) + " again");
+  for (const CaptiveRow& row : table.rows) {
+    const std::size_t i = row.index;
+    const std::string& run = row.run;
+    seen.insert(run);
     if (!only.empty() && !only.count(run)) continue;
-    const double beta = t.number(i, beta_col), delta = t.number(i, delta_col), heel = t.number(i, heel_col),
-                 speed = t.number(i, speed_col);
-    if (!(speed > 0.0)) throw InputError(file, where + "speed_kn", "a positive towing speed in kn", format_number(speed));
-    if (!(std::abs(beta) < 90.0)) throw InputError(file, where + "beta_deg", "a drift angle with |beta| < 90 deg", format_number(beta));
-    if (!(std::abs(delta) <= limit_deg + 1e-9))
-      throw InputError(file, where + "delta_deg",
-                       "a rudder angle with |delta| <= " + format_number(limit_deg) + " deg (the rudder's stop; the data set's max_rudder_deg widens it)",
-                       format_number(delta));
-    if (!(std::abs(heel) < 60.0)) throw InputError(file, where + "heel_deg", "a heel with |heel| < 60 deg", format_number(heel));
     CaseSpec cs;
     cs.type = CaseSpec::Type::kCaptive;
     cs.dataset = ctx.name;
     cs.name = run;
-    cs.captive = captive_condition_from_file(beta, delta, heel, speed, rps);
+    cs.captive = captive_condition_from_file(row.beta_deg, row.delta_deg, row.heel_deg,
+                                             row.speed_kn, rps, row.yaw_rate_deg_s);
     for (std::size_t k = 0; k < components.size(); ++k) {
       const auto v = t.optional_number(i, comp_col[k]);
       if (!v) continue;  // not measured in this run

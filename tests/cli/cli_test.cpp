@@ -421,7 +421,7 @@ TEST_F(CliTest, Captive5514DataGivesSevenFiniteRuns) {
   EXPECT_DOUBLE_EQ(runs[3]["sway_measured_kN"].get<double>(), 983.0);  // run 1030
   const std::string written = read_text(dir_ / "out" / "captive.csv");
   EXPECT_NE(
-      written.find("run,beta_deg,delta_deg,heel_deg,speed_kn,surge_kN,sway_kN,yaw_kNm,roll_kNm"),
+      written.find("run,beta_deg,delta_deg,heel_deg,speed_kn,yaw_rate_deg_s,surge_kN,sway_kN,yaw_kNm,roll_kNm"),
       std::string::npos);
   EXPECT_NE(written.find("sway_error_pct"), std::string::npos);
 }

@@ -22,6 +22,7 @@
 #include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
+#include "dissel/manoeuvres/derivatives.h"
 #include "dissel/manoeuvres/manoeuvres.h"
 #include "captive_common.h"
 #include "manoeuvre_common.h"
@@ -35,6 +36,7 @@ constexpr const auto& kComponents = kCaptiveComponents;
 struct CaptiveRun {
   CaptiveCase input;
   Components computed{};  // file units and signs
+  Components hull{}, rudders{}, propellers{};  // its parts, the same units and signs
   double propeller_rps = 0;
 };
 
@@ -60,7 +62,8 @@ CaptiveCondition to_dissel(const CaptiveCase& c, const CaptiveOptions& o) {
   } else if (o.propeller_rps) {
     rps = *o.propeller_rps;
   }
-  return captive_condition_from_file(c.beta_deg, c.delta_deg, c.heel_deg, c.speed_kn, rps);
+  return captive_condition_from_file(c.beta_deg, c.delta_deg, c.heel_deg, c.speed_kn, rps,
+                                     c.yaw_rate_deg_s);
 }
 
 // Surge, sway and yaw have dissel's signs; the file's roll moment is -M_x (positive heels
@@ -92,7 +95,16 @@ nlohmann::json to_json(const Ship& ship, const CaptiveOptions& o,
                         {"delta_deg", r.input.delta_deg},
                         {"heel_deg", r.input.heel_deg},
                         {"speed_kn", r.input.speed_kn},
+                        {"yaw_rate_deg_s", r.input.yaw_rate_deg_s},
                         {"propeller_rps", r.propeller_rps}};
+    nlohmann::json parts;
+    for (const auto& [name, values] :
+         {std::pair{"hull", &r.hull}, std::pair{"rudders", &r.rudders},
+          std::pair{"propellers", &r.propellers}}) {
+      nlohmann::json p;
+      for (std::size_t k = 0; k < kComponents.size(); ++k) p[kComponents[k].column] = (*values)[k];
+      parts[name] = std::move(p);
+    }
     for (std::size_t k = 0; k < kComponents.size(); ++k) {
       j[kComponents[k].column] = r.computed[k];
       if (!has_measurements(runs, k)) continue;
@@ -101,8 +113,10 @@ nlohmann::json to_json(const Ship& ship, const CaptiveOptions& o,
       const auto e = error_pct(d, r.computed[k]);
       j[kComponents[k].error] = e ? nlohmann::json(*e) : nlohmann::json(nullptr);
     }
+    j["components"] = std::move(parts);
     list.push_back(std::move(j));
   }
+  const Eigen::Vector3d& g = ship.centre_of_gravity_m;
   return {{"ship", ship.name},
           {"ship_file", o.ship_path},
           {"cases_file", o.cases_path},
@@ -110,7 +124,11 @@ nlohmann::json to_json(const Ship& ship, const CaptiveOptions& o,
           {"conventions",
            "signs of the 5514 captive data, docs/captive.md: beta positive moving to "
            "starboard, roll = -M_x hydrodynamic only; error_pct = (measured - "
-           "computed) / measured * 100"},
+           "computed) / measured * 100; moments about the centre of gravity, where the "
+           "speed, drift and yaw rate are taken; yaw_rate_deg_s positive bow to port"},
+          {"moment_reference_x_m", g.x()},
+          {"moment_reference_z_m", g.z()},
+          {"moment_reference", "the centre of gravity: x from the AP, z above the baseline"},
           {"runs", std::move(list)}};
 }
 
@@ -118,8 +136,8 @@ std::string to_csv(const Ship& ship, const CaptiveOptions& o, const std::vector<
   std::ostringstream out;
   out << "# dissel captive forces: ship " << ship.name << " (" << o.ship_path << "), cases "
       << o.cases_path << "\n"
-      << "# Units: beta, delta, heel in deg; speed in kn; surge and sway in kN; yaw and roll in "
-         "kN*m;"
+      << "# Units: beta, delta, heel in deg; speed in kn; yaw rate in deg/s (positive bow to port);"
+         " surge and sway in kN; yaw and roll in kN*m, about the centre of gravity;"
          " propeller in 1/s; errors in percent.\n"
       << "# Signs of the 5514 captive data (docs/captive.md): beta positive = the ship moves to"
          " starboard through the water (dissel's beta = -beta_deg); delta positive turns to"
@@ -128,7 +146,7 @@ std::string to_csv(const Ship& ship, const CaptiveOptions& o, const std::vector<
       << "# " << propeller_description(ship, o) << ".\n"
       << "# error_pct = (measured - computed) / measured * 100; empty where there is no"
          " measurement or it is zero.\n";
-  out << "run,beta_deg,delta_deg,heel_deg,speed_kn";
+  out << "run,beta_deg,delta_deg,heel_deg,speed_kn,yaw_rate_deg_s";
   for (const auto& c : kComponents) out << "," << c.column;
   out << ",propeller_rps";
   std::vector<std::size_t> measured;
@@ -147,7 +165,8 @@ std::string to_csv(const Ship& ship, const CaptiveOptions& o, const std::vector<
       name = q + "\"";
     }
     out << name << "," << csv_number(r.input.beta_deg) << "," << csv_number(r.input.delta_deg)
-        << "," << csv_number(r.input.heel_deg) << "," << csv_number(r.input.speed_kn);
+        << "," << csv_number(r.input.heel_deg) << "," << csv_number(r.input.speed_kn) << ","
+        << csv_number(r.input.yaw_rate_deg_s);
     for (double v : r.computed) out << "," << csv_number(v);
     out << "," << csv_number(r.propeller_rps);
     for (std::size_t k : measured) out << "," << cell(r.input.measured[k]);
@@ -202,7 +221,79 @@ void print_table(const Ship& ship, const CaptiveOptions& o, const std::vector<Ca
         << "Surge E% compares with a propeller rate the data do not give (docs/captive.md).\n";
 }
 
+struct DerivativeOptions {
+  CommonOptions common;
+  bool with_appendages = false;
+};
+
+void print_derivatives(const Ship& ship, const DerivativeTestOptions& t, const DerivativeTestResult& r,
+                       const std::string& path) {
+  std::cout << "Manoeuvring derivatives of " << ship.name << " (" << path << ") from virtual captive tests at "
+            << t.speed_m_s << " m/s: " << r.runs << " runs, drift 0-" << t.drift_deg.back()
+            << " deg and r' = r Lpp/U 0-" << t.yaw_rate_nd.back() << ", both signs; "
+            << (t.hull_only ? "hull alone (MMG's X_H, Y_H, N_H)" : "hull, rudders and propellers") << ".\n"
+            << "MMG non-dimensional (Yasukawa & Yoshimura 2015): X', Y' = F / (0.5 rho Lpp d U^2), N' = N / "
+               "(0.5 rho Lpp^2 d U^2) about midships, v' = v_m / U, r' = r Lpp / U.\n"
+            << "The added masses' steady terms are taken out as MMG defines its hull forces: m_x' = "
+            << fixed(r.m_x_nd, 4) << ", m_y' = " << fixed(r.m_y_nd, 4) << ", J_z' = " << fixed(r.j_z_nd, 5)
+            << " (the model's own).\n";
+  std::cout << std::left << std::setw(10) << "term" << std::right << std::setw(11) << "value" << std::setw(13)
+            << "fit s.e." << "\n";
+  for (const Derivative& d : r.derivatives)
+    std::cout << std::left << std::setw(10) << d.name << std::right << std::setw(11) << fixed(d.value, 4)
+              << std::setw(13) << fixed(d.standard_error, 4) << "\n";
+  std::cout << "RMS of the fits' residuals: X' " << fixed(r.rms_x, 5) << ", Y' " << fixed(r.rms_y, 5) << ", N' "
+            << fixed(r.rms_n, 5) << "\n";
+}
+
 }  // namespace
+
+void register_derivative_command(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions) {
+  auto* sub = app.add_subcommand(
+      "derivatives", "Manoeuvring derivatives (MMG form) from virtual static-drift and circular-motion tests");
+  auto o = std::make_shared<DerivativeOptions>();
+  sub->add_option("SHIP", o->common.ship_path, "Ship file (JSON)")->required();
+  add_speed_options(sub, o->common, true);
+  sub->add_flag("--with-appendages", o->with_appendages,
+                "Fit the forces of hull, rudders and propellers (self-propelled at the speed), not the hull's alone");
+  sub->add_flag("--json", o->common.json, "Machine-readable output");
+  actions.emplace_back(sub, [o]() {
+    DerivativeTestOptions t;
+    t.speed_m_s = speed_m_s(o->common);
+    t.hull_only = !o->with_appendages;
+    const Ship ship = load_ship(o->common.ship_path);
+    const SimulationModel model = build_simulation_model(ship);
+    const DerivativeTestResult r = virtual_captive_derivatives(model, model.parameters, t);
+    for (const Derivative& d : r.derivatives)
+      if (!std::isfinite(d.value)) throw std::runtime_error("non-finite derivative " + d.name);
+    if (o->common.json) {
+      nlohmann::json terms = nlohmann::json::object();
+      for (const Derivative& d : r.derivatives) terms[d.name] = {{"value", d.value}, {"standard_error", d.standard_error}};
+      std::cout << nlohmann::json{{"ship", ship.name},
+                                  {"ship_file", o->common.ship_path},
+                                  {"speed_m_s", t.speed_m_s},
+                                  {"forces", t.hull_only ? "hull" : "hull, rudders and propellers"},
+                                  {"runs", r.runs},
+                                  {"drift_deg", t.drift_deg},
+                                  {"yaw_rate_nd", t.yaw_rate_nd},
+                                  {"conventions",
+                                   "MMG (Yasukawa & Yoshimura 2015): X', Y' = F / (0.5 rho Lpp d U^2), N' = N / "
+                                   "(0.5 rho Lpp^2 d U^2) about midships, v' = v_m / U, r' = r Lpp / U; X_H = X - "
+                                   "m_y v_m r, Y_H = Y + m_x u r"},
+                                  {"m_x_nd", r.m_x_nd},
+                                  {"m_y_nd", r.m_y_nd},
+                                  {"j_z_nd", r.j_z_nd},
+                                  {"propeller_rps", r.propeller_rps},
+                                  {"derivatives", terms},
+                                  {"rms_residual", {{"x", r.rms_x}, {"y", r.rms_y}, {"n", r.rms_n}}}}
+                       .dump(2)
+                << "\n";
+    } else {
+      print_derivatives(ship, t, r, o->common.ship_path);
+    }
+    return 0;
+  });
+}
 
 void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions) {
   auto* sub =
@@ -210,7 +301,7 @@ void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, A
   auto o = std::make_shared<CaptiveOptions>();
   sub->add_option("SHIP", o->ship_path, "Ship file (JSON)")->required();
   sub->add_option("--cases", o->cases_path,
-                  "CSV of conditions: run,beta_deg,delta_deg,heel_deg,speed_kn [, measured "
+                  "CSV of conditions: run,beta_deg,delta_deg,heel_deg,speed_kn [, yaw_rate_deg_s] [, measured "
                   "surge_kN,sway_kN,yaw_kNm,roll_kNm]")
       ->required();
   auto* rps = sub->add_option(
@@ -222,18 +313,22 @@ void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, A
   sub->add_option("--max-rudder-deg", o->max_rudder_deg,
                   "Largest |delta| accepted [deg] (default: the ship's rudder stop)");
   sub->add_option("--out", o->out_dir, "Folder for captive.csv");
+  register_derivative_command(app, actions);
   sub->add_flag("--json", o->json, "Machine-readable output");
   actions.emplace_back(sub, [o]() {
     if (o->propeller_rps && !(*o->propeller_rps >= 0.0 && std::isfinite(*o->propeller_rps)))
       throw InputError("command line", "--propeller-rps", "a finite rate >= 0 in 1/s",
                        number_text(*o->propeller_rps));
     const Ship ship = load_ship(o->ship_path);
-    const std::vector<CaptiveCase> cases = read_captive_cases(o->cases_path, captive_rudder_limit_deg(ship, o->max_rudder_deg, "command line", "--max-rudder-deg"));
+    const std::vector<CaptiveCase> cases = read_captive_cases(
+        o->cases_path, captive_rudder_limit_deg(ship, o->max_rudder_deg, "command line", "--max-rudder-deg"),
+        ship.particulars.length_pp_m);
     const SimulationModel model = build_simulation_model(ship);
     std::vector<CaptiveRun> runs;
     for (const CaptiveCase& c : cases) {
       const CaptiveForces f = captive_forces(model, model.parameters, to_dissel(c, *o));
-      CaptiveRun r{c, to_file(f.hydrodynamic), f.propeller_rps};
+      CaptiveRun r{c, to_file(f.hydrodynamic), to_file(f.hull), to_file(f.rudders),
+                   to_file(f.propellers), f.propeller_rps};
       for (double v : r.computed)
         if (!std::isfinite(v))
           throw std::runtime_error("non-finite captive force for run " + c.run + " (line " +

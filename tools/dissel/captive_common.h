@@ -34,6 +34,7 @@ struct CaptiveCase {
   std::string run;
   int line = 0;
   double beta_deg = 0, delta_deg = 0, heel_deg = 0, speed_kn = 0;
+  double yaw_rate_deg_s = 0;        // optional column; 0 = a straight tow
   MaybeCaptiveComponents measured;  // empty where the file has no such column or an empty cell
 };
 
@@ -43,11 +44,11 @@ struct CaptiveCase {
 double captive_rudder_limit_deg(const Ship& ship, const std::optional<double>& max_rudder_deg,
                                 const std::string& source, const std::string& location);
 
-// Reads and checks the rows (docs/captive.md): InputError naming the file, the line and the
-// column for a missing column, a non-finite cell, a speed <= 0, |beta| >= 90 deg,
-// |delta| above `rudder_limit_deg`, |heel| >= 60 deg, or no rows at all. `widen_hint` names
-// the option that widens the limit, for the message.
+// Reads and checks the rows with dissel::read_captive_table (docs/captive.md), and the
+// measured components where the file has their columns. `widen_hint` names the option that
+// widens the rudder limit, for the message.
 std::vector<CaptiveCase> read_captive_cases(const std::string& path, double rudder_limit_deg,
+                                            double length_pp_m,
                                             const std::string& widen_hint = "--max-rudder-deg");
 
 // E% = (D - S) / D x 100 with D the measurement: undefined for a missing or zero measurement.

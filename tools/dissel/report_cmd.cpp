@@ -305,10 +305,10 @@ Json run_captive(const CaptiveData& d, const SimulationModel& model, const fs::p
   std::array<int, 4> count{};
   for (const CaptiveCase& c : d.cases) {
     const CaptiveForces f =
-        captive_forces(model, model.parameters, captive_condition_from_file(c.beta_deg, c.delta_deg, c.heel_deg, c.speed_kn, d.set.propeller_rps));
+        captive_forces(model, model.parameters, captive_condition_from_file(c.beta_deg, c.delta_deg, c.heel_deg, c.speed_kn, d.set.propeller_rps, c.yaw_rate_deg_s));
     const std::array<double, 4> s = captive_components_to_file(f.hydrodynamic);
     Json r = {{"run", c.run}, {"beta_deg", c.beta_deg}, {"delta_deg", c.delta_deg}, {"heel_deg", c.heel_deg},
-              {"speed_kn", c.speed_kn}, {"propeller_rps", finite(f.propeller_rps)}};
+              {"speed_kn", c.speed_kn}, {"yaw_rate_deg_s", c.yaw_rate_deg_s}, {"propeller_rps", finite(f.propeller_rps)}};
     CaptivePlotPoint pp{c.run, c.beta_deg, s, c.measured};
     for (std::size_t k = 0; k < 4; ++k) {
       if (!std::isfinite(s[k])) throw std::runtime_error("non-finite captive force for run " + c.run);
@@ -710,7 +710,7 @@ int run_report(const ReportOptions& o) {
   std::vector<CaptiveData> captive;
   for (const auto& s : c.captive) {
     const double limit = captive_rudder_limit_deg(base_ship, s.max_rudder_deg, c.source, s.pointer + "/max_rudder_deg");
-    captive.push_back({s, read_captive_cases(s.file, limit, "the data set's max_rudder_deg")});
+    captive.push_back({s, read_captive_cases(s.file, limit, base_ship.particulars.length_pp_m, "the data set's max_rudder_deg")});
   }
   for (const auto& inv : c.inverse)
     if (!inv.synthetic) read_track_csv(inv.track_file);  // checked now; read again when run

@@ -75,6 +75,10 @@ HullSource read_hull(const Object& o, const std::filesystem::path& base_dir) {
   if (o.has("girth_points") && kind != "offsets") {
     o["girth_points"].fail("no girth_points: it belongs with \"offsets\"");
   }
+  if (auto v = o.optional("scale")) {
+    if (kind == "wigley") v->fail("no scale: it belongs with \"stl\" or \"offsets\"");
+    h.scale = v->positive("a positive scale factor (model length / length in the file)");
+  }
   if (kind == "stl") {
     h.kind = HullSource::Kind::kStl;
     h.path = resolve_path(o["stl"], base_dir);
@@ -606,12 +610,19 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
   return j;
 }
 
+TriangleMesh scaled(TriangleMesh mesh, double scale) {
+  if (scale != 1.0) {
+    for (Eigen::Vector3d& v : mesh.vertices) v *= scale;
+  }
+  return mesh;
+}
+
 TriangleMesh build_hull(const HullSource& h, const std::string& source) {
   switch (h.kind) {
     case HullSource::Kind::kStl:
-      return load_stl_mesh(h.path);
+      return scaled(load_stl_mesh(h.path), h.scale);
     case HullSource::Kind::kOffsets:
-      return mesh_from_offsets(read_offsets_csv(h.path), h.girth_points);
+      return scaled(mesh_from_offsets(read_offsets_csv(h.path), h.girth_points), h.scale);
     case HullSource::Kind::kNone:
       return {};
     case HullSource::Kind::kWigley:
@@ -680,7 +691,7 @@ Ship parse_ship_text(std::string_view text, const std::string& source,
                    "added_mass"}));
   }
   if (auto v = o.optional("hull")) {
-    ship.hull_source = read_hull(v->object({"stl", "offsets", "girth_points", "wigley"}), base_dir);
+    ship.hull_source = read_hull(v->object({"stl", "offsets", "girth_points", "scale", "wigley"}), base_dir);
   } else if (ship.forces.hydrostatics.model == "linear") {
     ship.hull_source = HullSource{};
     ship.hull_source.kind = HullSource::Kind::kNone;
@@ -728,10 +739,12 @@ std::string ship_to_json(const Ship& ship, const std::filesystem::path& relative
   switch (h.kind) {
     case HullSource::Kind::kStl:
       j["hull"] = {{"stl", hull_path_text(h.path, relative_to)}};
+      if (h.scale != 1.0) j["hull"]["scale"] = h.scale;
       break;
     case HullSource::Kind::kOffsets:
       j["hull"] = {{"offsets", hull_path_text(h.path, relative_to)},
                    {"girth_points", h.girth_points}};
+      if (h.scale != 1.0) j["hull"]["scale"] = h.scale;
       break;
     case HullSource::Kind::kWigley:
       j["hull"]["wigley"] = {{"length_m", h.wigley_length_m}, {"beam_m", h.wigley_beam_m},

@@ -100,6 +100,7 @@ CaptiveForces captive_forces(const SimulationModel& model, const ModelParameters
   StateVector<double> x = rest_state(model, 0.0, 0.0);
   x(kU) = c.speed_m_s * std::cos(c.drift_rad);
   x(kV) = c.speed_m_s * std::sin(c.drift_rad);
+  x(kR) = c.yaw_rate_rad_s;
   x(kRoll) = c.heel_rad;
   x(kRudder) = c.rudder_rad;
   if (c.propeller_rps) {
@@ -114,6 +115,9 @@ CaptiveForces captive_forces(const SimulationModel& model, const ModelParameters
   RhsWorkspace<double> ws;
   ForceBreakdown<double> b;
   state_derivative(model, params, x, cmd, ws, &b);
+  out.hull = b.hull;
+  out.rudders = b.rudder;
+  out.propellers = b.propeller;
   out.hydrodynamic = b.hull;
   out.hydrodynamic += b.rudder;
   out.hydrodynamic += b.propeller;

@@ -70,6 +70,9 @@ struct HullSource {
   enum class Kind { kStl, kOffsets, kWigley, kNone } kind = Kind::kStl;
   std::string path;          // absolute path of the STL or offsets file (resolved at parse)
   int girth_points = 25;     // offsets: points per half-section after resampling
+  // stl, offsets: every coordinate of the file is multiplied by this (a full-scale table
+  // used for a model: 1 / 45.714 for the KVLCC2's L7). 1 = the file is in metres as it is.
+  double scale = 1.0;
   // Wigley generator inputs.
   double wigley_length_m = 0, wigley_beam_m = 0, wigley_draft_m = 0, wigley_depth_m = 0;
   int wigley_stations = 41, wigley_waterlines = 17;

@@ -46,12 +46,19 @@ struct MmgHullModel {
   double midship_from_cog_m = 0;   // x of midships relative to the centre of gravity
   double side_force_z_from_cog_m = 0;
 
+  // MMG's added masses are diagonal at midships, in (u, v_m, r). About the centre of
+  // gravity, with v_m = v_G + d r (d = midship_from_cog_m), the kinetic energy
+  // m_x u^2 + m_y (v_G + d r)^2 + J_z r^2 gives A26 = A62 = m_y d and A66 = J_z + m_y d^2.
+  double q_mass() const { return 0.5 * density_kg_m3 * length_pp_m * length_pp_m * c.draft_m; }
+
   Matrix6d added_mass() const {
-    const double q = 0.5 * density_kg_m3 * length_pp_m * length_pp_m * c.draft_m;
+    const double q = q_mass();
+    const double d = midship_from_cog_m;
     Matrix6d a = Matrix6d::Zero();
     a(0, 0) = c.m_x * q;
     a(1, 1) = c.m_y * q;
-    a(5, 5) = c.j_z * q * length_pp_m * length_pp_m;
+    a(1, 5) = a(5, 1) = c.m_y * q * d;
+    a(5, 5) = c.j_z * q * length_pp_m * length_pp_m + c.m_y * q * d * d;
     return a;
   }
 
@@ -75,14 +82,17 @@ struct MmgHullModel {
     Wrench<T> w;
     const T y_force = -y_nd * q;                               // back to y to port
     const T n_midship = -n_nd * q * T(length_pp_m);            // back to z up
-    // Added-mass Coriolis terms of the MMG equations of motion, in dissel axes.
-    const Matrix6d a = added_mass();
-    w.force.x() = x_nd * q + T(a(1, 1)) * k.velocity.y() * r;
-    w.force.y() = y_force - T(a(0, 0)) * u * r;
-    // Moment about the centre of gravity: the side force acts at midships and at the side
-    // force height (below the centre of gravity, so it heels the ship outward in a turn).
+    // Added-mass Coriolis terms of the MMG equations of motion, in dissel axes: MMG's
+    // (m + m_y) v_m r and (m + m_x) u r, with m_y the added mass at midships, so its term
+    // takes the sway velocity there (the rigid-body part, m v_G r, is the simulator's).
+    const double m_x = c.m_x * q_mass(), m_y = c.m_y * q_mass();
+    w.force.x() = x_nd * q + T(m_y) * v_mid * r;
+    w.force.y() = y_force - T(m_x) * u * r;
+    // Moment about the centre of gravity: the side force, the added mass's -m_x u r with it,
+    // acts at midships (MMG's moment equation is about midships and has no m_x u r term), and
+    // at the side force height (below the centre of gravity, so it heels the ship outward).
     w.moment.x() = -T(side_force_z_from_cog_m) * y_force;
-    w.moment.z() = n_midship + T(midship_from_cog_m) * y_force;
+    w.moment.z() = n_midship + T(midship_from_cog_m) * w.force.y();
     return w;
   }
 };

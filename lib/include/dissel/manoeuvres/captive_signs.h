@@ -19,10 +19,14 @@ inline constexpr double kCaptiveFileDegree = 3.14159265358979323846 / 180.0;
 inline constexpr double kCaptiveFileKnot = 1852.0 / 3600.0;
 
 // The steady condition of one row of the file, in dissel's frame and SI units.
+// The yaw rate (a circular-motion test) is positive bow to port, as dissel's and as the
+// file's yaw moment.
 inline CaptiveCondition captive_condition_from_file(double beta_deg, double delta_deg,
                                                     double heel_deg, double speed_kn,
-                                                    std::optional<double> propeller_rps = {}) {
+                                                    std::optional<double> propeller_rps = {},
+                                                    double yaw_rate_deg_s = 0.0) {
   CaptiveCondition condition;
+  condition.yaw_rate_rad_s = yaw_rate_deg_s * kCaptiveFileDegree;
   condition.drift_rad = -beta_deg * kCaptiveFileDegree;
   condition.rudder_rad = delta_deg * kCaptiveFileDegree;
   condition.heel_rad = heel_deg * kCaptiveFileDegree;

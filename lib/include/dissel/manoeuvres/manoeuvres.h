@@ -53,13 +53,18 @@ ManoeuvreRun run_rudder_history(const SimulationModel& model, const ModelParamet
 std::vector<TrackSample> track_samples(const SimulationResult& result);
 
 // A steady captive condition, in dissel's frame: the ship towed at `speed_m_s` with drift
-// angle beta = atan2(v, u), rudder delta and heel phi fixed, free to sink and trim at rest.
+// angle beta = atan2(v, u), rudder delta and heel phi fixed, at the rest sinkage and trim.
+// `yaw_rate_rad_s` (positive bow to port) makes it a circular-motion (rotating-arm) test:
+// the ship moves on a circle, speed and drift taken at the centre of gravity, where the
+// moments are taken too. The forces are those of the steady flow in the ship frame, so they
+// include the added mass's steady terms (Y = -A11 u r, ...), as a rig's balance measures them.
 struct CaptiveCondition {
-  double drift_rad = 0, rudder_rad = 0, heel_rad = 0, speed_m_s = 0;
+  double drift_rad = 0, rudder_rad = 0, heel_rad = 0, speed_m_s = 0, yaw_rate_rad_s = 0;
   std::optional<double> propeller_rps;  // default: self-propulsion at the speed
 };
 struct CaptiveForces {
   Wrench<double> hydrodynamic;  // hull + rudder + propeller, no hydrostatics or gravity
+  Wrench<double> hull, rudders, propellers;  // its three parts, about G
   double propeller_rps = 0;
 };
 CaptiveForces captive_forces(const SimulationModel& model, const ModelParameters<double>& params,
