@@ -36,8 +36,9 @@ cmake --build build-sanitize -j"$jobs"
 # named *Flow5514* (symmetry, energy and step convergence of the full 5514 hull, 600 s runs
 # and whole-versus-half solves: their point is the full mesh). And the two repeated-trial
 # statistics (InverseCoverage: 50 inversions; Twin.Kvlcc2*: 60 fits): their point is the
-# count of draws, and the code they run is that of the single inversions and fits here.
-slow_under_asan='Flow5514|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging|InverseCoverage\.|Twin\.Kvlcc2'
+# count of draws, and the code they run is that of the single inversions and fits here. And
+# the KVLCC2 potential-flow hull's self-propulsion (its full mesh's precompute, the 5514's code).
+slow_under_asan='Flow5514|Kvlcc2Hull\.SelfPropulsion|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging|InverseCoverage\.|Twin\.Kvlcc2'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 

@@ -421,6 +421,8 @@ RudderModelSpec read_rudder_model(const Object& o) {
     r.actuator_disk_kappa = v->from_up_to(
         0.0, 1.0, true, "a share in [0, 1] of the far-wake velocity increase at the rudder");
   }
+  refuse_without(o, "normal_force_slope", r.model == "blocking", "\"model\": \"blocking\"");
+  if (auto v = o.optional("normal_force_slope")) r.normal_force_slope = v->choice({"flat_plate", "aspect_ratio"});
   refuse_without(o, "mmg", mmg, "\"model\": \"mmg\"");
   if (mmg) r.mmg = read_coefficients(o["mmg"], kMmgRudder);
   return r;
@@ -523,7 +525,7 @@ ForcesSpec read_forces(const Object& o) {
   ForcesSpec f;
   if (auto v = o.optional("hull")) f.hull = read_hull_forces(v->object({"model", "mmg", "dissel"}));
   if (auto v = o.optional("rudder")) {
-    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "mmg"}));
+    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "normal_force_slope", "mmg"}));
   }
   if (auto v = o.optional("propulsion")) {
     f.propulsion = read_propulsion(v->object({"wake_fraction", "thrust_deduction", "wake_c1",
@@ -579,6 +581,7 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
     if (f.rudder.inflow == "actuator_disk") {
       rudder["actuator_disk_kappa"] = f.rudder.actuator_disk_kappa;
     }
+    if (f.rudder.model == "blocking") rudder["normal_force_slope"] = f.rudder.normal_force_slope;
   }
   const PropulsionSpec& p = f.propulsion;
   j["propulsion"] = {{"wake_fraction", p.wake_fraction},

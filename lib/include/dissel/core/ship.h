@@ -146,6 +146,10 @@ struct RudderModelSpec {
   // from the propeller thrust loading).
   std::string inflow = "slipstream";
   double actuator_disk_kappa = 0.5;  // share of the far-wake velocity increase at the rudder
+  // "blocking" only: the normal force's slope. "flat_plate": the spec's N = q A0' sin(alpha)
+  // ([10], slope 1 per rad); "aspect_ratio": N = q A0' C_N sin(alpha) with C_N the lift
+  // slope of a wing of the blade's geometric aspect ratio (Helmbold's lifting-surface formula).
+  std::string normal_force_slope = "flat_plate";
   MmgRudderConstants mmg;
 };
 

@@ -8,6 +8,7 @@
 // captive data (run 1100: delta = +39.7 deg, sway +417.5 kN, yaw -25338 kN m).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "dissel/core/ship.h"
@@ -30,6 +31,15 @@ T blocking_width(const std::array<T, N>& c, int terms, const T& theta, const T& 
     power *= x2;
   }
   return w;
+}
+
+// The slope C_N of the blocking rudder's normal force N = q A0' C_N sin(alpha), per rad:
+// 1 for the spec's flat plate ([10]), Helmbold's lifting-surface slope of the blade's
+// geometric aspect ratio for "aspect_ratio" (a rudder of aspect ratio 2.2 has 2.78).
+inline double rudder_normal_force_slope(const RudderModelSpec& spec, const Rudder& rudder) {
+  if (spec.normal_force_slope != "aspect_ratio") return 1.0;
+  const double a = rudder.span_m * rudder.span_m / rudder.area_m2;
+  return 2.0 * M_PI * a / (2.0 + std::sqrt(a * a + 4.0));
 }
 
 template <typename T>
@@ -93,8 +103,14 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     // Inflow: slipstream factor [spec 5] or actuator-disk momentum theory.
     T u_r;
     if (spec.inflow == "actuator_disk" && has_prop) {
+      // Momentum theory: the race, u_a (1 + kappa (sqrt(1 + C_T) - 1)), covers the part
+      // eta = D / span of the blade (all of it for a blade no taller than the disk); the rest
+      // sees u_a. The normal force goes with u^2 over the span: u_R^2 = eta u_race^2 +
+      // (1 - eta) u_a^2 (as MMG's standard rudder inflow, whose eta is the same ratio).
       const T ua = prop.advance_speed[ip];
-      u_r = ua * (T(1.0) + T(spec.actuator_disk_kappa) * (sqrt(T(1.0) + loading) - T(1.0)));
+      const T race = ua * (T(1.0) + T(spec.actuator_disk_kappa) * (sqrt(T(1.0) + loading) - T(1.0)));
+      const double eta = std::min(1.0, ship.propellers[ip].diameter_m / rudder.span_m);
+      u_r = eta >= 1.0 ? race : sqrt(T(eta) * race * race + T(1.0 - eta) * ua * ua);
     } else {
       u_r = params.slipstream_factor * v_local.x();
     }
@@ -128,7 +144,9 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
       // normal force N = q A0' sin(alpha) along the blade normal (-sin delta, cos delta):
       // Fx = -N sin(delta), Fy = N cos(delta). Straight ahead (alpha = delta) these are
       // [15], [16]: -q A0' sin^2(delta), q A0' sin(delta) cos(delta).
-      const T normal = dynamic_pressure * area * sin(alpha);
+      // "aspect_ratio": the lift slope of the blade as a wing, Helmbold's
+      // C_La = 2 pi A / (2 + sqrt(A^2 + 4)) with A = span^2 / area (rudder.h; 1 = the spec's).
+      const T normal = dynamic_pressure * area * T(rudder_normal_force_slope(spec, rudder)) * sin(alpha);
       f << -normal * sin(delta), normal * cos(delta), T(0.0);
     }
     out.wrench.force += f;
