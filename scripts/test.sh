@@ -17,11 +17,17 @@ bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$jobs"
 [ $quick -eq 1 ] && exit 0
 
-echo "== Sanitizer build (ASan + UBSan) and tests"
+echo "== Sanitizer build (ASan + UBSan, clang) and tests"
 # -O1 without debug information: the sanitizers need no more, and the build is about a third
-# shorter than RelWithDebInfo (CI budget, docs/performance.md).
+# shorter than RelWithDebInfo (CI budget, docs/performance.md). Clang (installed for the fuzz
+# stage) compiles this tree in about three quarters of GCC's CPU time (inverse.cpp in half),
+# and a second compiler's warnings and sanitizer come with it. An existing tree keeps its
+# compiler and generator.
 generator=()  # Ninja for a new tree, as in scripts/build.sh
-if [ ! -f build-sanitize/CMakeCache.txt ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+if [ ! -f build-sanitize/CMakeCache.txt ]; then
+  if command -v ninja >/dev/null; then generator=(-G Ninja); fi
+  if command -v clang++ >/dev/null; then generator+=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang); fi
+fi
 cmake "${generator[@]}" -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DDISSEL_SANITIZE=ON \
   -DDISSEL_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$jobs"
@@ -38,7 +44,7 @@ cmake --build build-sanitize -j"$jobs"
 # statistics (InverseCoverage: 50 inversions; Twin.Kvlcc2*: 60 fits): their point is the
 # count of draws, and the code they run is that of the single inversions and fits here. And
 # the KVLCC2 potential-flow hull's self-propulsion (its full mesh's precompute, the 5514's code).
-slow_under_asan='Flow5514|Kvlcc2Hull\.SelfPropulsion|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging|InverseCoverage\.|Twin\.Kvlcc2'
+slow_under_asan='Flow5514|Kvlcc2Flow\.|CampaignFiles\.|CliTest\.ExampleCaseFilesRun|CliTest\.Invert5514|inverse_roundtrip_5514_test\.|report_test\.ReportTest\.|ReportBadInput\.StaleStaging|InverseCoverage\.|Twin\.Kvlcc2'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 

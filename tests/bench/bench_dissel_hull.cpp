@@ -159,6 +159,24 @@ BENCHMARK(BM_Pressure5514Tables)
     ->ArgsProduct({{0, 100, 240, 400}, {4, 8, 16}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
+// The whole once-per-geometry precompute of the KVLCC2 L7 on the potential-flow hull
+// (data/ships/kvlcc2-l7-dissel.json: the full-scale table scaled, 25 girth points): double
+// body, lattice, Kirchhoff anchor and pressure tables, as build_simulation_model does it.
+// Issue 15's target: within 5 s. Each iteration changes the viscosity by a relative 1e-12
+// so that the process's geometry cache misses (it would return the first build).
+void BM_Kvlcc2DisselPrecompute(benchmark::State& state) {
+  const dissel::Ship base = dissel::load_ship(kData + "kvlcc2-l7-dissel.json");
+  static int n = 0;  // across repetitions too
+  for (auto _ : state) {
+    dissel::Ship ship = base;
+    ship.water.kinematic_viscosity_m2_s *= 1.0 + 1e-12 * ++n;
+    const dissel::SimulationModel model = dissel::build_simulation_model(ship);
+    benchmark::DoNotOptimize(model.added_mass(1, 1));
+  }
+  state.counters["facets"] = double(base.hull.triangles.size());
+}
+BENCHMARK(BM_Kvlcc2DisselPrecompute)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
 }  // namespace
 
 BENCHMARK_MAIN();

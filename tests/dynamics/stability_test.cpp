@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "dissel/core/error.h"
 #include "dissel/dynamics/simulation.h"
@@ -22,8 +21,6 @@
 
 namespace dissel {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 const LinearMode& mode_mostly(const StabilityAnalysis& a, int motion) {
   const LinearMode* best = &a.modes.front();

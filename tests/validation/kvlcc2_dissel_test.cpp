@@ -7,7 +7,9 @@
 
 #include <cmath>
 
+#include "dissel/core/error.h"
 #include "dissel/dynamics/simulation.h"
+#include "dissel/manoeuvres/manoeuvres.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/io/ship_file.h"
 #include "support/test_util.h"
@@ -32,12 +34,54 @@ TEST(Kvlcc2Hull, TheScaledFullScaleTableHasThePublishedParticulars) {
   EXPECT_NEAR(gm / s, 5.71, 0.05);  // SIMMAN 2008: GM 5.71 m full scale with KG 18.6 m
 }
 
-TEST(Kvlcc2Hull, SelfPropulsionRateIsTheFreeRunningTestsRate) {
+TEST(Kvlcc2Flow, SelfPropulsionRateIsTheFreeRunningTestsRate) {
   const SimulationModel model =
       build_simulation_model(load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json")));
   const double rps = self_propulsion_rps(model, model.parameters, 1.1725);
   // The tests held 91.5-91.9 rpm full scale, 10.3 rps at model scale, through the approach.
   EXPECT_NEAR(rps / 10.3, 1.0, 0.03) << rps << " rps";
+}
+
+// "inflow_angle": "hull_flow": the Kutta condition makes the flow leave the stern profile
+// along the centreplane, so in pure drift the blade, close behind it, meets no lateral flow
+// and a rudder amidships gives no force; in pure yaw it meets the yaw rate's lateral
+// velocity relative to the trailing edge, r (x_R - x_TE), not r (x_R - x_G). With the
+// geometric inflow the same drift loads the rudder.
+TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
+  Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"));
+  ASSERT_EQ(ship.forces.rudder.inflow_angle, "hull_flow");
+  const SimulationModel model = build_simulation_model(ship);
+  ASSERT_EQ(model.rudder_sidewash.size(), 1u);
+  CaptiveCondition drift;
+  drift.speed_m_s = 1.1725;
+  drift.drift_rad = 0.15;
+  drift.propeller_rps = 10.3;
+  const CaptiveForces straightened = captive_forces(model, model.parameters, drift);
+  EXPECT_NEAR(straightened.rudders.force.y(), 0.0, 1e-12);
+  ship.forces.rudder.inflow_angle = "geometric";
+  const SimulationModel geometric = build_simulation_model(ship);  // the hull's data are cached
+  const CaptiveForces raw = captive_forces(geometric, geometric.parameters, drift);
+  EXPECT_LT(raw.rudders.force.y(), -0.01 * std::abs(straightened.hull.force.y()));  // stern pushed to starboard
+  // The trailing edge at the rudder's depth lies between the rudder stock (the AP) and G,
+  // within the stern's last 5 % of the length: x_TE - x_G = model.rudder_sidewash[0].y().
+  const double x_te = model.rudder_sidewash[0].y() + model.cog_hull_m.x();
+  EXPECT_GT(x_te, ship.rudders[0].position_m.x());
+  EXPECT_LT(x_te, 0.05 * ship.particulars.length_pp_m);
+  EXPECT_EQ(model.rudder_sidewash[0].x(), 1.0);
+}
+
+// "hull_flow" needs the potential-flow hull's lift sheet: on the MMG hull it is refused,
+// naming the field.
+TEST(Kvlcc2Hull, HullFlowInflowNeedsThePotentialFlowHull) {
+  Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7.json"));
+  ship.forces.rudder = RudderModelSpec{};
+  ship.forces.rudder.inflow_angle = "hull_flow";
+  try {
+    build_simulation_model(ship);
+    FAIL() << "accepted hull_flow on the MMG hull";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location(), "/forces/rudder/inflow_angle");
+  }
 }
 
 }  // namespace

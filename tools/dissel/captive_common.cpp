@@ -41,14 +41,7 @@ std::vector<CaptiveCase> read_captive_cases(const std::string& path, double rudd
       measured_col[k] = table.csv.column(kCaptiveComponents[k].column);
   std::vector<CaptiveCase> cases;
   for (const CaptiveRow& row : table.rows) {
-    CaptiveCase c;
-    c.line = row.line;
-    c.run = row.run;
-    c.beta_deg = row.beta_deg;
-    c.delta_deg = row.delta_deg;
-    c.heel_deg = row.heel_deg;
-    c.speed_kn = row.speed_kn;
-    c.yaw_rate_deg_s = row.yaw_rate_deg_s;
+    CaptiveCase c{row, {}};
     for (std::size_t k = 0; k < kCaptiveComponents.size(); ++k)
       if (measured_col[k]) c.measured[k] = table.csv.optional_number(row.index, *measured_col[k]);
     cases.push_back(std::move(c));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dissel/core/ship.h"
+#include "dissel/io/captive_table.h"
 
 namespace dissel::cli {
 
@@ -29,13 +30,10 @@ inline constexpr std::array<CaptiveComponent, 4> kCaptiveComponents = {{
 using CaptiveComponents = std::array<double, kCaptiveComponents.size()>;
 using MaybeCaptiveComponents = std::array<std::optional<double>, kCaptiveComponents.size()>;
 
-// One row of the cases file, in the file's units and signs.
-struct CaptiveCase {
-  std::string run;
-  int line = 0;
-  double beta_deg = 0, delta_deg = 0, heel_deg = 0, speed_kn = 0;
-  double yaw_rate_deg_s = 0;        // optional column; 0 = a straight tow
-  MaybeCaptiveComponents measured;  // empty where the file has no such column or an empty cell
+// One row of the cases file, in the file's units and signs (dissel/io/captive_table.h), with
+// the measured components: empty where the file has no such column or an empty cell.
+struct CaptiveCase : CaptiveRow {
+  MaybeCaptiveComponents measured;
 };
 
 // The rudder angle [deg] the cases may ask for: `max_rudder_deg` when given (InputError at

@@ -69,6 +69,15 @@ SimulationModel build_simulation_model(const Ship& ship) {
   }
 
   m.hull_model = make_hull_model(ship, m.cog_hull_m, rest);
+  if (ship.forces.rudder.model != "mmg" && ship.forces.rudder.inflow_angle == "hull_flow") {
+    const auto* hull = std::get_if<DisselHullModel>(&m.hull_model);
+    if (!hull || !hull->data->options.lift)
+      throw InputError(ship.source_file, "/forces/rudder/inflow_angle",
+                       "\"geometric\" for this hull (\"hull_flow\" takes the flow of the potential-flow hull's lift "
+                       "sheet: forces.hull.model \"dissel\" with \"lift\": true)",
+                       "\"hull_flow\"");
+    m.rudder_sidewash = hull->data->rudder_sidewash;
+  }
   const AddedMassSpec& a = ship.forces.added_mass;
   m.added_mass = hull_added_mass(m.hull_model);
   Eigen::Matrix<double, 6, 1> declared;

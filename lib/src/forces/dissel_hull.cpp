@@ -32,6 +32,7 @@ std::string cache_key(const Ship& ship, const Eigen::Vector3d& cog, const Placem
   mix(ship.mass_kg);
   mix(ship.radii_of_gyration_m.x());
   mix(ship.particulars.length_pp_m);
+  for (const Rudder& rd : ship.rudders) mix(rd.position_m.x()), mix(rd.position_m.y()), mix(rd.position_m.z());
   const DisselHullOptions& o = ship.forces.hull.dissel;
   mix(o.lift), mix(o.friction), mix(o.form_factor), mix(o.curvature_correction), mix(o.kirchhoff_anchor);
   std::ostringstream key;
@@ -210,6 +211,26 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
       const double half = 0.5 * d.side[t] * stream_x;
       d.lift_per_sway[t] = -half * surface.sheet_strength_at(per_sway, x, depth);
       d.lift_per_yaw_rate[t] = -half * surface.sheet_strength_at(per_yaw, x, depth);
+    }
+    // At each rudder: the flow that leaves the stern profile at the rudder's depth. The
+    // Kutta condition makes it leave along the centreplane, so there the sheet cancels the
+    // onset w = -v - r (x_TE - x_G): it induces v + r (x_TE - x_G) laterally, which the wake
+    // carries to a blade close behind. (The lattice's own induced velocity at a point of its
+    // wake plane is not used: between the discrete trailing legs it swings with the distance
+    // to the nearest one, by a factor of 3 and in sign at the KVLCC2's rudder.)
+    const std::vector<PlanformStation>& st = profile.stations;
+    for (const Rudder& rd : ship.rudders) {
+      const Eigen::Vector3d rel = rd.position_m - g.origin;
+      const double depth = std::clamp(g.span_axis.dot(rel), st.front().s_m, st.back().s_m);
+      double x_te = st.back().x_te_m;
+      for (std::size_t k = 1; k < st.size(); ++k) {
+        if (depth > st[k].s_m) continue;
+        const double f = (depth - st[k - 1].s_m) / std::max(1e-12, st[k].s_m - st[k - 1].s_m);
+        x_te = st[k - 1].x_te_m + f * (st[k].x_te_m - st[k - 1].x_te_m);
+        break;
+      }
+      const double x_hull = surface.point(x_te, depth).x();
+      d.rudder_sidewash.emplace_back(1.0, x_hull - cog.x());
     }
   }
 

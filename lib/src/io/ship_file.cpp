@@ -421,6 +421,8 @@ RudderModelSpec read_rudder_model(const Object& o) {
     r.actuator_disk_kappa = v->from_up_to(
         0.0, 1.0, true, "a share in [0, 1] of the far-wake velocity increase at the rudder");
   }
+  refuse_without(o, "inflow_angle", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
+  if (auto v = o.optional("inflow_angle")) r.inflow_angle = v->choice({"geometric", "hull_flow"});
   refuse_without(o, "normal_force_slope", r.model == "blocking", "\"model\": \"blocking\"");
   if (auto v = o.optional("normal_force_slope")) r.normal_force_slope = v->choice({"flat_plate", "aspect_ratio"});
   refuse_without(o, "mmg", mmg, "\"model\": \"mmg\"");
@@ -525,7 +527,7 @@ ForcesSpec read_forces(const Object& o) {
   ForcesSpec f;
   if (auto v = o.optional("hull")) f.hull = read_hull_forces(v->object({"model", "mmg", "dissel"}));
   if (auto v = o.optional("rudder")) {
-    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "normal_force_slope", "mmg"}));
+    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "normal_force_slope", "inflow_angle", "mmg"}));
   }
   if (auto v = o.optional("propulsion")) {
     f.propulsion = read_propulsion(v->object({"wake_fraction", "thrust_deduction", "wake_c1",
@@ -582,6 +584,7 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
       rudder["actuator_disk_kappa"] = f.rudder.actuator_disk_kappa;
     }
     if (f.rudder.model == "blocking") rudder["normal_force_slope"] = f.rudder.normal_force_slope;
+    rudder["inflow_angle"] = f.rudder.inflow_angle;
   }
   const PropulsionSpec& p = f.propulsion;
   j["propulsion"] = {{"wake_fraction", p.wake_fraction},

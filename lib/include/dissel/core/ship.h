@@ -150,6 +150,11 @@ struct RudderModelSpec {
   // ([10], slope 1 per rad); "aspect_ratio": N = q A0' C_N sin(alpha) with C_N the lift
   // slope of a wing of the blade's geometric aspect ratio (Helmbold's lifting-surface formula).
   std::string normal_force_slope = "flat_plate";
+  // "blocking" and "low_aspect_lift": the lateral inflow at the blade. "geometric": the
+  // blade's own lateral velocity through the water (the spec's beta_R); "hull_flow": that
+  // plus the velocity the potential-flow hull's lift sheet and its wake induce at the blade
+  // (the hull's flow straightening, computed; needs forces.hull.model "dissel" with lift).
+  std::string inflow_angle = "geometric";
   MmgRudderConstants mmg;
 };
 

@@ -40,6 +40,10 @@ struct SimulationModel {
   // Undamped natural frequencies of heave, roll and pitch at rest [rad/s] (spec methods.md):
   // sqrt(C / (M + A)) with the rest stiffness; 0 where the stiffness is not positive.
   Eigen::Vector3d natural_frequency_rad_s = Eigen::Vector3d::Zero();
+  // With forces.rudder.inflow_angle "hull_flow": per rudder, the lateral velocity the hull's
+  // lift sheet induces at the blade per unit sway velocity and yaw rate (DisselHullData::
+  // rudder_sidewash); empty otherwise.
+  std::vector<Eigen::Vector2d> rudder_sidewash;
 };
 
 // Throws InputError (naming the ship file) for a ship the simulator cannot run, for example

@@ -139,7 +139,8 @@ StateVector<T> state_derivative(const SimulationModel& model, const ModelParamet
   const HullContext context{ship, model.cog_hull_m};
   const Wrench<T> hull = evaluate_hull(model.hull_model, context, k, params);
   const PropellerOutput<T> prop = propeller_forces(ship, model.cog_hull_m, k, commands.propeller_rps);
-  const RudderOutput<T> rudder = rudder_forces(ship, model.cog_hull_m, params, k, delta, prop);
+  const RudderOutput<T> rudder = rudder_forces(ship, model.cog_hull_m, params, k, delta, prop,
+                                               model.rudder_sidewash.empty() ? nullptr : &model.rudder_sidewash);
 
   Wrench<T> damping;
   const RollDampingSpec& rd = ship.forces.roll_damping;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "dissel/core/ship.h"
 #include "dissel/dynamics/state.h"
@@ -52,7 +53,8 @@ struct RudderOutput {
 template <typename T>
 RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_m,
                               const ModelParameters<T>& params, const KinematicState<T>& k,
-                              const T& delta, const PropellerOutput<T>& prop) {
+                              const T& delta, const PropellerOutput<T>& prop,
+                              const std::vector<Eigen::Vector2d>* sidewash = nullptr) {
   using std::atan2;
   using std::cos;
   using std::sin;
@@ -114,7 +116,14 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     } else {
       u_r = params.slipstream_factor * v_local.x();
     }
-    const T v_r = v_local.y();
+    // The blade's lateral velocity through the water; with the hull's flow ("inflow_angle":
+    // "hull_flow") less the lateral velocity the hull's lift sheet induces at the blade, at
+    // the hull's lift fraction: the flow straightening of the hull ahead of it.
+    T v_r = v_local.y();
+    if (sidewash && i < sidewash->size()) {
+      const Eigen::Vector2d& s = (*sidewash)[i];
+      v_r -= params.hull_lift_fraction * (T(s.x()) * k.velocity.y() + T(s.y()) * k.angular_velocity.z());
+    }
     const T beta_r = atan2(v_r, u_r);
     const T alpha = delta - beta_r;
     const T dynamic_pressure = T(0.5 * rho) * (u_r * u_r + v_r * v_r);
