@@ -51,7 +51,7 @@ TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
   Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"));
   ASSERT_EQ(ship.forces.rudder.inflow_angle, "hull_flow");
   const SimulationModel model = build_simulation_model(ship);
-  ASSERT_EQ(model.rudder_sidewash.size(), 1u);
+  ASSERT_EQ(model.rudder_trailing_edge_x_m.size(), 1u);
   CaptiveCondition drift;
   drift.speed_m_s = 1.1725;
   drift.drift_rad = 0.15;
@@ -63,11 +63,10 @@ TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
   const CaptiveForces raw = captive_forces(geometric, geometric.parameters, drift);
   EXPECT_LT(raw.rudders.force.y(), -0.01 * std::abs(straightened.hull.force.y()));  // stern pushed to starboard
   // The trailing edge at the rudder's depth lies between the rudder stock (the AP) and G,
-  // within the stern's last 5 % of the length: x_TE - x_G = model.rudder_sidewash[0].y().
-  const double x_te = model.rudder_sidewash[0].y() + model.cog_hull_m.x();
+  // within the stern's last 5 % of the length.
+  const double x_te = model.rudder_trailing_edge_x_m[0];
   EXPECT_GT(x_te, ship.rudders[0].position_m.x());
   EXPECT_LT(x_te, 0.05 * ship.particulars.length_pp_m);
-  EXPECT_EQ(model.rudder_sidewash[0].x(), 1.0);
 }
 
 // "hull_flow" needs the potential-flow hull's lift sheet: on the MMG hull it is refused,

@@ -76,7 +76,7 @@ SimulationModel build_simulation_model(const Ship& ship) {
                        "\"geometric\" for this hull (\"hull_flow\" takes the flow of the potential-flow hull's lift "
                        "sheet: forces.hull.model \"dissel\" with \"lift\": true)",
                        "\"hull_flow\"");
-    m.rudder_sidewash = hull->data->rudder_sidewash;
+    m.rudder_trailing_edge_x_m = hull->data->rudder_trailing_edge_x_m;
   }
   const AddedMassSpec& a = ship.forces.added_mass;
   m.added_mass = hull_added_mass(m.hull_model);

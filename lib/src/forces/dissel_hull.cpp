@@ -212,10 +212,10 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
       d.lift_per_sway[t] = -half * surface.sheet_strength_at(per_sway, x, depth);
       d.lift_per_yaw_rate[t] = -half * surface.sheet_strength_at(per_yaw, x, depth);
     }
-    // At each rudder: the flow that leaves the stern profile at the rudder's depth. The
+    // At each rudder: where the flow leaves the stern profile at the rudder's depth. The
     // Kutta condition makes it leave along the centreplane, so there the sheet cancels the
     // onset w = -v - r (x_TE - x_G): it induces v + r (x_TE - x_G) laterally, which the wake
-    // carries to a blade close behind. (The lattice's own induced velocity at a point of its
+    // carries to a blade close behind (rudder.h). (The lattice's own induced velocity at a point of its
     // wake plane is not used: between the discrete trailing legs it swings with the distance
     // to the nearest one, by a factor of 3 and in sign at the KVLCC2's rudder.)
     const std::vector<PlanformStation>& st = profile.stations;
@@ -229,8 +229,7 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
         x_te = st[k - 1].x_te_m + f * (st[k].x_te_m - st[k - 1].x_te_m);
         break;
       }
-      const double x_hull = surface.point(x_te, depth).x();
-      d.rudder_sidewash.emplace_back(1.0, x_hull - cog.x());
+      d.rudder_trailing_edge_x_m.push_back(surface.point(x_te, depth).x());
     }
   }
 

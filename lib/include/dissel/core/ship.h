@@ -152,8 +152,9 @@ struct RudderModelSpec {
   std::string normal_force_slope = "flat_plate";
   // "blocking" and "low_aspect_lift": the lateral inflow at the blade. "geometric": the
   // blade's own lateral velocity through the water (the spec's beta_R); "hull_flow": that
-  // plus the velocity the potential-flow hull's lift sheet and its wake induce at the blade
-  // (the hull's flow straightening, computed; needs forces.hull.model "dissel" with lift).
+  // less the lateral velocity of the flow leaving the potential-flow hull's stern profile at
+  // the blade's depth (Kutta: along the centreplane), times the lift fraction (the hull's
+  // flow straightening, computed; needs forces.hull.model "dissel" with lift).
   std::string inflow_angle = "geometric";
   MmgRudderConstants mmg;
 };

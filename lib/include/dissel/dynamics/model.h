@@ -40,10 +40,9 @@ struct SimulationModel {
   // Undamped natural frequencies of heave, roll and pitch at rest [rad/s] (spec methods.md):
   // sqrt(C / (M + A)) with the rest stiffness; 0 where the stiffness is not positive.
   Eigen::Vector3d natural_frequency_rad_s = Eigen::Vector3d::Zero();
-  // With forces.rudder.inflow_angle "hull_flow": per rudder, the lateral velocity the hull's
-  // lift sheet induces at the blade per unit sway velocity and yaw rate (DisselHullData::
-  // rudder_sidewash); empty otherwise.
-  std::vector<Eigen::Vector2d> rudder_sidewash;
+  // With forces.rudder.inflow_angle "hull_flow": per rudder, the hull-frame x of the stern
+  // profile at its depth (DisselHullData::rudder_trailing_edge_x_m); empty otherwise.
+  std::vector<double> rudder_trailing_edge_x_m;
 };
 
 // Throws InputError (naming the ship file) for a ship the simulator cannot run, for example

@@ -140,7 +140,7 @@ StateVector<T> state_derivative(const SimulationModel& model, const ModelParamet
   const Wrench<T> hull = evaluate_hull(model.hull_model, context, k, params);
   const PropellerOutput<T> prop = propeller_forces(ship, model.cog_hull_m, k, commands.propeller_rps);
   const RudderOutput<T> rudder = rudder_forces(ship, model.cog_hull_m, params, k, delta, prop,
-                                               model.rudder_sidewash.empty() ? nullptr : &model.rudder_sidewash);
+                                               model.rudder_trailing_edge_x_m.empty() ? nullptr : &model.rudder_trailing_edge_x_m);
 
   Wrench<T> damping;
   const RollDampingSpec& rd = ship.forces.roll_damping;

@@ -145,11 +145,10 @@ struct DisselHullData {
   std::vector<double> bilge_distance_m;  // from the bilge line of its side, in the section plane
   std::vector<double> strip_ramp_m;      // girth extent of the triangle across the strip
   std::vector<PlanformStation> lift_planform;  // the centreplane profile (s = depth)
-  // Per rudder of the ship (its centre of pressure): the lateral (hull y) velocity that the
-  // lift sheet and its wake induce there at the full Kutta circulation, per unit sway
-  // velocity (x) and per unit yaw rate (y) of the ship, m/s per m/s and m/s per rad/s.
-  // Empty without lift. rudder.h adds it to the blade's inflow ("inflow_angle": "hull_flow").
-  std::vector<Eigen::Vector2d> rudder_sidewash;
+  // Per rudder of the ship: the hull-frame x of the lattice's trailing edge (the stern
+  // profile) at the rudder's depth, where the Kutta condition makes the flow leave along the
+  // centreplane. Empty without lift. rudder.h ("inflow_angle": "hull_flow").
+  std::vector<double> rudder_trailing_edge_x_m;
   double strip_length_m = 0;             // L_object of [BK3]: the wetted length at rest
   double roll_natural_frequency_rad_s = 0;  // omega of [BK4] for roll
   double rest_heel_rad = 0;

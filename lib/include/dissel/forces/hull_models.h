@@ -46,11 +46,12 @@ struct MmgHullModel {
   double midship_from_cog_m = 0;   // x of midships relative to the centre of gravity
   double side_force_z_from_cog_m = 0;
 
+  // MMG's non-dimensional mass unit, 0.5 rho Lpp^2 d.
+  double q_mass() const { return 0.5 * density_kg_m3 * length_pp_m * length_pp_m * c.draft_m; }
+
   // MMG's added masses are diagonal at midships, in (u, v_m, r). About the centre of
   // gravity, with v_m = v_G + d r (d = midship_from_cog_m), the kinetic energy
   // m_x u^2 + m_y (v_G + d r)^2 + J_z r^2 gives A26 = A62 = m_y d and A66 = J_z + m_y d^2.
-  double q_mass() const { return 0.5 * density_kg_m3 * length_pp_m * length_pp_m * c.draft_m; }
-
   Matrix6d added_mass() const {
     const double q = q_mass();
     const double d = midship_from_cog_m;

@@ -54,7 +54,7 @@ template <typename T>
 RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_m,
                               const ModelParameters<T>& params, const KinematicState<T>& k,
                               const T& delta, const PropellerOutput<T>& prop,
-                              const std::vector<Eigen::Vector2d>* sidewash = nullptr) {
+                              const std::vector<double>* trailing_edge_x_m = nullptr) {
   using std::atan2;
   using std::cos;
   using std::sin;
@@ -117,12 +117,14 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
       u_r = params.slipstream_factor * v_local.x();
     }
     // The blade's lateral velocity through the water; with the hull's flow ("inflow_angle":
-    // "hull_flow") less the lateral velocity the hull's lift sheet induces at the blade, at
-    // the hull's lift fraction: the flow straightening of the hull ahead of it.
+    // "hull_flow") less that of the flow leaving the stern profile at the blade's depth
+    // (along the centreplane, by the Kutta condition), at the hull's lift fraction: the flow
+    // straightening of the hull ahead of the blade.
     T v_r = v_local.y();
-    if (sidewash && i < sidewash->size()) {
-      const Eigen::Vector2d& s = (*sidewash)[i];
-      v_r -= params.hull_lift_fraction * (T(s.x()) * k.velocity.y() + T(s.y()) * k.angular_velocity.z());
+    if (trailing_edge_x_m && i < trailing_edge_x_m->size()) {
+      // The lattice's onset is sway and yaw only: v + r (x_TE - x_G).
+      const T te_sway = k.velocity.y() + k.angular_velocity.z() * T((*trailing_edge_x_m)[i] - cog_hull_m.x());
+      v_r -= params.hull_lift_fraction * te_sway;
     }
     const T beta_r = atan2(v_r, u_r);
     const T alpha = delta - beta_r;
