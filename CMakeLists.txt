@@ -31,6 +31,10 @@ else()
 endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# The panel methods' dense LU (core/dense_solve.h) goes through LAPACK: Debian's OpenBLAS,
+# which selects its kernels for the processor at run time (no -march needed) and threads them.
+set(BLA_VENDOR OpenBLAS)
+find_package(LAPACK REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 if(DISSEL_BUILD_TESTS)

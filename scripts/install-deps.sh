@@ -5,7 +5,7 @@
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev nlohmann-json3-dev
-          libgtest-dev libcli11-dev libbenchmark-dev
+          libgtest-dev libcli11-dev libbenchmark-dev libopenblas-dev
           clang libclang-rt-14-dev gnuplot-nox chromium)
 missing=()
 for p in "${packages[@]}"; do

@@ -17,6 +17,7 @@
 #include "dissel/dynamics/model.h"
 #include "dissel/dynamics/simulation.h"
 #include "dissel/geometry/clip.h"
+#include "dissel/geometry/quad_split.h"
 #include "dissel/hydro/double_body.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/manoeuvres.h"
@@ -92,6 +93,39 @@ TEST(MirrorSymmetry, WaterlineClipGivesMirrorImagePieces) {
     for (const WettedFacet& f : wet.facets) pieces.push_back(f.vertices);
     ASSERT_GT(pieces.size(), 100u);
     EXPECT_EQ(unmatched_mirrors(pieces, 1e-9), 0);
+  }
+}
+
+// The KVLCC2's bow is a flat end cap that the rest waterline cuts: there a wet
+// quadrilateral's two dry-side corners b and c (a cap point and the centre point of one
+// level) tie in x and in z, and a split that broke the tie by winding split the port and
+// starboard quads along different diagonals (one panel in 6360 without a mirror, and the
+// whole, four times dearer, solve instead of the half systems). The tie is broken on |y|.
+TEST(MirrorSymmetry, Kvlcc2WaterlineClipAcrossItsBowCapGivesMirrorImagePieces) {
+  Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"));
+  ship.forces.hull.model = "none";
+  ship.forces.rudder = RudderModelSpec{};
+  const SimulationModel model = build_simulation_model(ship);
+  const WettedSurface wet = clip_below_plane(ship.hull, rest_placement(model));
+  std::vector<Triangle> pieces;
+  for (const WettedFacet& f : wet.facets) pieces.push_back(f.vertices);
+  ASSERT_GT(pieces.size(), 1000u);
+  EXPECT_EQ(unmatched_mirrors(pieces, 1e-9), 0);
+}
+
+// The split's rule itself: mirror images of a quadrilateral (b and c exchanged by the
+// reversed winding) are split through the same corner, whichever coordinate decides.
+TEST(MirrorSymmetry, QuadSplitTakesTheSameCornerForAMirrorImage) {
+  auto corner = [](const Eigen::Vector3d& b, const Eigen::Vector3d& c) { return split_quad_along_ab_c(b, c) ? c : b; };
+  auto mirror = [](Eigen::Vector3d p) { p.y() = -p.y(); return p; };
+  const std::array<std::array<Eigen::Vector3d, 2>, 3> cases = {{
+      {Eigen::Vector3d(1.0, 0.2, 0.5), Eigen::Vector3d(2.0, 0.3, 0.5)},   // x decides
+      {Eigen::Vector3d(1.0, 0.2, 0.5), Eigen::Vector3d(1.0, 0.3, 0.4)},   // z decides
+      {Eigen::Vector3d(1.0, 0.0, 0.5), Eigen::Vector3d(1.0, 0.3, 0.5)}}};  // |y| decides (a cap level)
+  for (const auto& bc : cases) {
+    const Eigen::Vector3d port = corner(bc[0], bc[1]);
+    const Eigen::Vector3d starboard = corner(mirror(bc[1]), mirror(bc[0]));
+    EXPECT_EQ(mirror(starboard), port) << bc[0].transpose() << " / " << bc[1].transpose();
   }
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <variant>
 
 #include "dissel/core/error.h"
 #include "dissel/dynamics/simulation.h"
@@ -67,6 +68,32 @@ TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
   const double x_te = model.rudder_trailing_edge_x_m[0];
   EXPECT_GT(x_te, ship.rudders[0].position_m.x());
   EXPECT_LT(x_te, 0.05 * ship.particulars.length_pp_m);
+}
+
+// The hull is its own mirror image, so the double body is solved as two half systems
+// (docs/dissel-hull.md) and its flow has the symmetry: no added-mass coupling between the
+// symmetric modes (surge, heave, pitch) and the antisymmetric ones (sway, roll, yaw), and
+// straight ahead with the rudder amidships no side force or yaw moment from the hull.
+TEST(Kvlcc2Flow, TheDoubleBodyHasTheHullsMirrorSymmetry) {
+  const SimulationModel model =
+      build_simulation_model(load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json")));
+  const DisselHullModel& hull = std::get<DisselHullModel>(model.hull_model);
+  ASSERT_TRUE(hull.data->body.mirrored);
+  const Matrix6d& a = hull.data->body.added_mass;
+  for (int i : {0, 2, 4})
+    for (int j : {1, 3, 5}) {
+      const double scale = std::sqrt(a(i, i) * a(j, j));
+      EXPECT_LE(std::abs(a(i, j)), 1e-6 * scale) << "A" << i + 1 << j + 1;
+      EXPECT_LE(std::abs(a(j, i)), 1e-6 * scale) << "A" << j + 1 << i + 1;
+    }
+  CaptiveCondition ahead;
+  ahead.speed_m_s = 1.1725;
+  ahead.propeller_rps = 10.3;
+  const CaptiveForces f = captive_forces(model, model.parameters, ahead);
+  const double resistance = std::abs(f.hull.force.x());
+  ASSERT_GT(resistance, 1.0);  // newtons: the model's resistance is some 20 N
+  EXPECT_LE(std::abs(f.hull.force.y()), 1e-9 * resistance);
+  EXPECT_LE(std::abs(f.hull.moment.z()), 1e-9 * resistance * model.ship.particulars.length_pp_m);
 }
 
 // "hull_flow" needs the potential-flow hull's lift sheet: on the MMG hull it is refused,

@@ -1,12 +1,13 @@
 #include "dissel/hydro/double_body.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 #include <thread>
+#include <utility>
 
+#include "dissel/core/dense_solve.h"
 #include "dissel/core/error.h"
 #include "dissel/geometry/clip.h"
 
@@ -155,8 +156,8 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
   Eigen::MatrixXd rhs_even(m, 3), rhs_odd(m, 3);
   for (int ii = 0; ii < m; ++ii)
     for (int c = 0; c < 3; ++c) rhs_even(ii, c) = rhs(half[ii], even[c]), rhs_odd(ii, c) = rhs(half[ii], odd[c]);
-  const Eigen::MatrixXd s_even = Eigen::PartialPivLU<Eigen::MatrixXd>(direct + mirrored).solve(rhs_even);
-  const Eigen::MatrixXd s_odd = Eigen::PartialPivLU<Eigen::MatrixXd>(direct - mirrored).solve(rhs_odd);
+  const Eigen::MatrixXd s_even = solve_dense(direct + mirrored, rhs_even, "double body (symmetric modes)");
+  const Eigen::MatrixXd s_odd = solve_dense(direct - mirrored, rhs_odd, "double body (antisymmetric modes)");
   body.source_strength = Eigen::MatrixXd::Zero(n, 6);
   for (int ii = 0; ii < m; ++ii) {
     const int k = half[ii], km = partner[k];
@@ -273,7 +274,7 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
   for (int j = 0; j < n; ++j) every[j] = j;
   add_curvature_correction(body, options, every, self_potential, normal_influence);
 
-  body.source_strength = Eigen::PartialPivLU<Eigen::MatrixXd>(normal_influence).solve(rhs);
+  body.source_strength = solve_dense(std::move(normal_influence), rhs, "double body");
 
   // Second pass: potential and velocity at every centroid from the solved strengths.
   body.potential = Eigen::MatrixXd::Zero(n, 6);

@@ -3,7 +3,6 @@
 // curvature correction of the self term (docs/panel-method.md).
 #include "dissel/hydro/panel_method.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -13,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "dissel/core/dense_solve.h"
 #include "dissel/core/error.h"
 
 namespace dissel {
@@ -207,7 +207,7 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
   PanelSolution solution;
   solution.reference_point = reference_point;
   const Eigen::MatrixXd rhs = generalised_normals(mesh, reference_point);
-  solution.source_strength = Eigen::PartialPivLU<Eigen::MatrixXd>(normal_influence).solve(rhs);
+  solution.source_strength = solve_dense(std::move(normal_influence), rhs, "panel method");
   solution.potential = potential_influence * solution.source_strength;
   return solution;
 }
