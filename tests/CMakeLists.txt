@@ -17,7 +17,10 @@ foreach(src ${DISSEL_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings
                         GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The dissel processes that the CLI and report tests start keep the potential-flow hull's
+  # precompute in the build tree's own cache folder, not the user's (hydro/double_body_cache.h).
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "DISSEL_CACHE_DIR=${CMAKE_BINARY_DIR}/test-hull-cache")
 endforeach()
 
 # The fuzz regression test replays the corpus through the fuzzers' own entry points.

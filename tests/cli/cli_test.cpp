@@ -356,6 +356,79 @@ TEST_F(CliTest, AddedMassOfTheWigleyDoubleBodyIsSymmetricAndPositive) {
   EXPECT_LT(a[0][0].get<double>(), 0.1 * mass);
 }
 
+// The potential-flow hull's precompute cache (hydro/double_body_cache.h): a second process
+// reads what the first solved and prints the same numbers; an entry that is corrupt,
+// truncated or for another input is not used but solved again and rewritten; --no-cache
+// touches no disk. Two coarse Wigley meshes (21 and 25 stations) stand for two ships.
+TEST_F(CliTest, HullCacheIsReadBackCheckedAndRebuiltNeverTrustedByName) {
+  auto wigley_file = [&](int stations, const std::string& name) {
+    Json j = hull_test_ship_json("wigley.json");
+    j["hull"]["wigley"]["stations"] = stations;
+    j["hull"]["wigley"]["waterlines"] = 9;
+    write_text(dir_ / name, j.dump(2));
+    return quoted((dir_ / name).string());
+  };
+  const std::string a = wigley_file(21, "a.json"), b = wigley_file(25, "b.json");
+  const fs::path cache = dir_ / "cache";
+  auto added_mass = [&](const std::string& ship, const std::string& flags) {
+    return dissel("added-mass " + ship + " --json " + flags);
+  };
+  auto only_entry = [&]() {
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(cache)) found.push_back(e.path());
+    EXPECT_EQ(found.size(), 1u);
+    return found.empty() ? fs::path() : found.front();
+  };
+  const std::string flags = "--cache-dir " + quoted(cache.string());
+
+  const Result first = added_mass(a, flags);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.err.find("solving the double body"), std::string::npos) << first.err;
+  const fs::path entry_a = only_entry();
+  const Result second = added_mass(a, flags);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_NE(second.err.find("read from the cache"), std::string::npos) << second.err;
+  EXPECT_EQ(second.out, first.out);  // every printed digit
+
+  // A flipped byte in the middle of the solution: the checksum refuses it.
+  std::string bytes = read_text(entry_a);
+  const std::string good = bytes;
+  bytes[bytes.size() / 2] = char(bytes[bytes.size() / 2] ^ 0x10);
+  write_text(entry_a, bytes);
+  const Result corrupt = added_mass(a, flags);
+  ASSERT_EQ(corrupt.exit_code, 0) << corrupt.err;
+  EXPECT_NE(corrupt.err.find("checksum mismatch"), std::string::npos) << corrupt.err;
+  EXPECT_EQ(corrupt.out, first.out);
+  const Result rewritten = added_mass(a, flags);  // the entry was written again
+  EXPECT_NE(rewritten.err.find("read from the cache"), std::string::npos) << rewritten.err;
+  EXPECT_EQ(rewritten.out, first.out);
+  // Truncated (a process killed while copying it, a full disk): refused too.
+  write_text(entry_a, good.substr(0, good.size() / 3));
+  const Result truncated = added_mass(a, flags);
+  EXPECT_NE(truncated.err.find("not used"), std::string::npos) << truncated.err;
+  EXPECT_EQ(truncated.out, first.out);
+
+  // The other ship's entry under this ship's name: a valid entry, for another key.
+  const Result b_first = added_mass(b, flags);
+  ASSERT_EQ(b_first.exit_code, 0) << b_first.err;
+  fs::path entry_b;
+  for (const auto& e : fs::directory_iterator(cache))
+    if (e.path() != entry_a) entry_b = e.path();
+  ASSERT_FALSE(entry_b.empty());
+  fs::copy_file(entry_a, entry_b, fs::copy_options::overwrite_existing);
+  const Result b_again = added_mass(b, flags);
+  EXPECT_NE(b_again.err.find("computed for another input or program"), std::string::npos) << b_again.err;
+  EXPECT_EQ(b_again.out, b_first.out);
+  EXPECT_NE(b_first.out, first.out);
+
+  // --no-cache: the same numbers, and no folder made.
+  const fs::path unused = dir_ / "unused";
+  const Result off = added_mass(a, "--no-cache --cache-dir " + quoted(unused.string()));
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(off.out, first.out);
+  EXPECT_FALSE(fs::exists(unused));
+}
+
 TEST_F(CliTest, WaveResistancePanelModeIsReportedBesideMichell) {
   // The Wigley of data/ships at Fn 0.35: both source modes, C_w = R_w / (1/2 rho U^2 S).
   // (Under the sanitizers on the coarser Wigley mesh: support/hull_test_ships.h.)

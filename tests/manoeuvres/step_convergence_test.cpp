@@ -1,5 +1,5 @@
 // Every manoeuvre measure the CLI and the report print converges with the time step, and at
-// the defaults (the CLI's 0.05 s, the report campaign's 0.5 s on the 5514) it is within
+// the defaults (the CLI's dopri5, RK4 at 0.05 s, the report campaign's 0.5 s on the 5514) it is within
 // 0.05 deg and 0.1 % of L of its converged value; the adaptive dopri5 at its default
 // tolerances meets the fixed-step RK4 converged track. Before 2026-12 the zigzag reversal
 // came at the end of the step that crossed the check angle, a step order was read at the
@@ -52,16 +52,18 @@ Measures turning(const SimulationModel& m, double speed, double rudder_deg, doub
   return out;
 }
 
-Measures zigzag(const SimulationModel& m, double speed, double angle_deg, double duration, double dt) {
+Measures zigzag(const SimulationModel& m, double speed, double angle_deg, double duration, double dt,
+                const std::string& method = "rk4") {
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = speed;
   setup.duration_s = duration;
   setup.output_interval_s = 0.5;
   setup.integrator.time_step_s = dt;
-  const ManoeuvreRun run = run_zigzag(m, m.parameters, setup, angle_deg * kDeg, angle_deg * kDeg);
+  setup.integrator.method = method;
+  const ManoeuvreRun run = run_zigzag(m, m.parameters, setup, angle_deg * kDeg, std::abs(angle_deg) * kDeg);
   EXPECT_TRUE(run.result.completed) << run.result.message;
   const ZigzagMeasures z =
-      zigzag_measures(track_samples(run.result), run.execute_time_s, angle_deg * kDeg, angle_deg * kDeg, "zigzag");
+      zigzag_measures(track_samples(run.result), run.execute_time_s, std::abs(angle_deg) * kDeg, std::abs(angle_deg) * kDeg, "zigzag");
   Measures out;
   if (z.first_overshoot_rad) out["first_overshoot_deg"] = *z.first_overshoot_rad / kDeg;
   if (z.second_overshoot_rad) out["second_overshoot_deg"] = *z.second_overshoot_rad / kDeg;
@@ -110,11 +112,18 @@ TEST(StepConvergence, Kvlcc2MeasuresAtTheCliDefaultStep) {
   }
 }
 
+// dopri5 at its default tolerances (the CLI's default integrator since 2026-12-21), with the
+// CLI's first step, on both sides of the turn and in both zigzags, and in a zigzag whose
+// rudder goes to port first (its reversals are located switches).
 TEST(StepConvergence, Kvlcc2Dopri5AtItsDefaultTolerancesMeetsTheConvergedRk4) {
   const SimulationModel m = ship("kvlcc2-l7.json");
   const double lpp = m.ship.particulars.length_pp_m, v = 1.1725;
-  expect_converged(turning(m, v, 35.0, 300.0, 0.1, "dopri5"), turning(m, v, 35.0, 300.0, 0.005), lpp, v,
-                   "dopri5");
+  for (double rudder : {35.0, -35.0})
+    expect_converged(turning(m, v, rudder, 300.0, 0.05, "dopri5"), turning(m, v, rudder, 300.0, 0.005), lpp, v,
+                     "dopri5 turn");
+  for (double angle : {10.0, 20.0, -10.0})
+    expect_converged(zigzag(m, v, angle, 200.0, 0.05, "dopri5"), zigzag(m, v, angle, 200.0, 0.005), lpp, v,
+                     "dopri5 zigzag");
 }
 
 // The report campaign's 0.5 s step on the 5514 (data/campaigns/5514.json), against 0.1 s.
@@ -123,6 +132,11 @@ TEST(StepConvergence, Flow5514MeasuresAtTheReportStep) {
   const double lpp = m.ship.particulars.length_pp_m, v = 18.0 * 1852.0 / 3600.0;
   expect_converged(turning(m, v, 35.0, 400.0, 0.5), turning(m, v, 35.0, 400.0, 0.1), lpp, v, "5514 turn");
   expect_converged(zigzag(m, v, 10.0, 200.0, 0.5), zigzag(m, v, 10.0, 200.0, 0.1), lpp, v, "5514 10/10");
+  // The CLI's default, dopri5, on the potential-flow hull.
+  expect_converged(turning(m, v, 35.0, 400.0, 0.05, "dopri5"), turning(m, v, 35.0, 400.0, 0.1), lpp, v,
+                   "5514 turn dopri5");
+  expect_converged(zigzag(m, v, 10.0, 200.0, 0.05, "dopri5"), zigzag(m, v, 10.0, 200.0, 0.1), lpp, v,
+                   "5514 10/10 dopri5");
 }
 
 }  // namespace

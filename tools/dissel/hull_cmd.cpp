@@ -20,6 +20,7 @@
 #include "dissel/dynamics/model.h"
 #include "dissel/forces/dissel_hull.h"
 #include "dissel/hydro/double_body.h"
+#include "dissel/hydro/double_body_cache.h"
 #include "dissel/hydro/kelvin.h"
 #include "dissel/hydro/panel_method.h"
 #include "dissel/io/atomic_file.h"
@@ -98,7 +99,7 @@ void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
         Ship plain = ship;
         plain.forces.hull.model = "none";  // only the rest condition is needed
         const SimulationModel model = build_simulation_model(plain);
-        const DoubleBody body = solve_double_body(ship.hull, rest_placement(model), Eigen::Vector3d::Zero(), density);
+        const DoubleBody body = solve_double_body_cached(ship.hull, rest_placement(model), Eigen::Vector3d::Zero(), density);
         a = body.added_mass;
         panels = int(body.panels.size());
         what = "double body at the rest waterline (rigid free surface), wetted hull";

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "dissel/core/error.h"
+#include "dissel/hydro/double_body_cache.h"
 
 namespace {
 
@@ -42,6 +43,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("dissel ") + DISSEL_VERSION);
   dissel::cli::set_command_line(argc, argv);
+  // The potential-flow hull's precompute cache (hydro/double_body_cache.h), for every command;
+  // the flags may also follow the command's own (fallthrough).
+  bool no_cache = false;
+  std::string cache_dir;
+  app.add_flag("--no-cache", no_cache,
+               "Do not read or write the on-disk cache of the potential-flow hull's precompute");
+  app.add_option("--cache-dir", cache_dir,
+                 "Folder of that cache (default $DISSEL_CACHE_DIR, else $XDG_CACHE_HOME/dissel, else "
+                 "~/.cache/dissel)");
+  app.fallthrough();
   std::vector<std::pair<CLI::App*, dissel::cli::Action>> actions;
   dissel::cli::register_hydrostatics_commands(app, actions);
   dissel::cli::register_manoeuvre_commands(app, actions);
@@ -62,6 +73,11 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  dissel::HullCacheSettings cache;
+  cache.directory = cache_dir.empty() ? dissel::default_hull_cache_directory() : cache_dir;
+  cache.enabled = !no_cache && !cache.directory.empty();
+  cache.progress = true;
+  dissel::set_hull_cache(cache);
   try {
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();

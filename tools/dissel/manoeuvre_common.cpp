@@ -33,8 +33,9 @@ void add_common(CLI::App* sub, CommonOptions& o, bool speed_required, const std:
   sub->add_option("--initial-heading-deg", o.heading_deg, "Initial heading [deg]");
   sub->add_option("--output-interval-s", o.output_interval_s, "Time between output samples [s]");
   sub->add_option("--time-step-s", o.time_step_s,
-                  "Integration step [s] (rk4; dopri5's first step)");
-  sub->add_option("--integrator", o.integrator, "rk4 (fixed step) or dopri5 (adaptive)")
+                  "Integration step [s] (rk4's step; dopri5's first step; default 0.05)");
+  sub->add_option("--integrator", o.integrator,
+                  "dopri5 (adaptive, relative and absolute tolerance 1e-6; the default) or rk4 (fixed step)")
       ->check(CLI::IsMember({"rk4", "dopri5"}));
   sub->add_option("--out", o.out_dir, "Folder for timeseries.csv");
   sub->add_flag("--json", o.json, "Machine-readable output");

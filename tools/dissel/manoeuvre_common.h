@@ -20,7 +20,9 @@ struct CommonOptions {
   std::string ship_path;
   std::optional<double> speed_kn, speed_m_s, propeller_rps, duration_s;
   double heading_deg = 0.0, output_interval_s = 0.5, time_step_s = kDefaultCaseTimeStepS;
-  std::string integrator = "rk4";
+  // dopri5 at its default tolerances: every printed measure within 0.05 deg and 0.1 % of L of
+  // the converged RK4 (tests/manoeuvres/step_convergence_test.cpp; docs/manoeuvres.md).
+  std::string integrator = "dopri5";
   std::string out_dir;
   bool json = false;
 };

@@ -13,6 +13,7 @@
 #include "dissel/core/error.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/hydro/double_body.h"
+#include "dissel/hydro/double_body_cache.h"
 #include "dissel/hydro/kelvin.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/io/text.h"
@@ -84,7 +85,7 @@ void register_wave_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
     const SourceDistribution sources =
         *method == "panel"
             ? double_body_wave_sources(
-                  solve_double_body(ship.hull, placement_at_draft<double>(draft, 0.0, 0.0, 0.5 * length),
+                  solve_double_body_cached(ship.hull, placement_at_draft<double>(draft, 0.0, 0.0, 0.5 * length),
                                     Eigen::Vector3d(0.5 * length, 0.0, draft), water.density_kg_m3),
                   flow.speed_m_s)
             : thin_ship_sources(ship.hull, draft, flow.speed_m_s);

@@ -11,6 +11,7 @@
 #include "dissel/core/error.h"
 #include "dissel/geometry/clip.h"
 #include "dissel/geometry/submerged.h"
+#include "dissel/hydro/double_body_cache.h"
 #include "dissel/hydro/kelvin.h"
 #include "dissel/hydro/lifting_surface.h"
 
@@ -94,7 +95,7 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
 
   DoubleBodyOptions options;
   options.panel.curvature_correction = d.options.curvature_correction;
-  d.body = solve_double_body(ship.hull, rest, cog, d.density_kg_m3, options);
+  d.body = solve_double_body_cached(ship.hull, rest, cog, d.density_kg_m3, options);
   const DoubleBody& body = d.body;
   const int n_panels = int(body.panels.size());
 

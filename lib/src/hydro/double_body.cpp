@@ -10,44 +10,28 @@
 #include "dissel/core/dense_solve.h"
 #include "dissel/core/error.h"
 #include "dissel/geometry/clip.h"
+#include "parallel_for.h"
 
 namespace dissel {
 namespace {
 
+using detail::parallel_for;
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
 double diameter(const Triangle& t) {
   return std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()});
 }
 
-// Runs body(begin, end) over [0, n) split into contiguous chunks, one per thread.
-template <typename Body>
-void parallel_for(int n, int threads, const Body& body) {
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, std::max(1, n / 64));
-  if (threads <= 1) {
-    body(0, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    const int begin = int(std::int64_t(n) * t / threads), end = int(std::int64_t(n) * (t + 1) / threads);
-    pool.emplace_back([&body, begin, end] { body(begin, end); });
-  }
-  for (auto& th : pool) th.join();
-}
-
-
 // The potential and velocity of the six unit solutions at centroid i, from the solved source
 // strengths. The normal component is the boundary condition itself (rhs row i); the discrete
 // sum holds it only to round-off and the curvature term, so it is set exactly.
-void centroid_flow(const DoubleBody& body, const std::vector<Triangle>& images, const Eigen::MatrixXd& rhs,
-                   double ratio, int i, Eigen::Matrix<double, 1, 6>& phi, Eigen::Matrix<double, 3, 6>& vel) {
+void centroid_flow(const DoubleBody& body, const std::vector<SourcePanel>& panels,
+                   const std::vector<SourcePanel>& images, const Eigen::MatrixXd& rhs, int i, Eigen::Matrix<double, 1, 6>& phi, Eigen::Matrix<double, 3, 6>& vel) {
   phi.setZero();
   vel.setZero();
   for (int j = 0; j < int(body.panels.size()); ++j) {
-    const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
-    const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
+    const SourceInfluence a = source_triangle(panels[j], body.centroids[i]);
+    const SourceInfluence b = source_triangle(images[j], body.centroids[i]);
     const auto sigma = body.source_strength.row(j);
     phi += (a.potential + b.potential) * sigma;
     vel += (a.velocity + b.velocity) * sigma;
@@ -125,10 +109,10 @@ std::vector<int> mirror_partners(const DoubleBody& body, const Eigen::Vector3d& 
 // waterplane image, b that of its mirror partner and the partner's image. The second pass
 // evaluates the port centroids and mirrors them: the symmetric modes' potential is even in
 // y and their velocity mirrors (v_y changes sign), the antisymmetric modes' is odd.
-void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const std::vector<int>& partner,
+void solve_mirrored(DoubleBody& body, const std::vector<SourcePanel>& panels, const std::vector<SourcePanel>& images,
+                    const std::vector<int>& partner,
                     const Eigen::MatrixXd& rhs, const DoubleBodyOptions& options, double density_kg_m3) {
   const int n = int(body.panels.size());
-  const double ratio = options.panel.far_field_ratio;
   std::vector<int> half;
   for (int k = 0; k < n; ++k)
     if (body.centroids[k].y() > 0.0) half.push_back(k);
@@ -140,15 +124,15 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
       const int j = half[jj], jm = partner[j];
       for (int ii = 0; ii < m; ++ii) {
         const int i = half[ii];
-        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
-        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
-        const SourceInfluence c = source_triangle(body.panels[jm], body.centroids[i], ratio);
-        const SourceInfluence d = source_triangle(images[jm], body.centroids[i], ratio);
+        const SourceInfluence a = source_triangle(panels[j], body.centroids[i]);
+        const SourceInfluence b = source_triangle(images[j], body.centroids[i]);
+        const SourceInfluence c = source_triangle(panels[jm], body.centroids[i]);
+        const SourceInfluence d = source_triangle(images[jm], body.centroids[i]);
         direct(ii, jj) = body.normals[i].dot(a.velocity + b.velocity);
         mirrored(ii, jj) = body.normals[i].dot(c.velocity + d.velocity);
         if (ii == jj) self_potential[jj] = a.potential;
       }
-      direct(jj, jj) += 0.5 - body.normals[j].dot(source_triangle(body.panels[j], body.centroids[j], ratio).velocity);
+      direct(jj, jj) += 0.5 - body.normals[j].dot(source_triangle(panels[j], body.centroids[j]).velocity);
     }
   });
   add_curvature_correction(body, options, half, self_potential, direct);
@@ -175,7 +159,7 @@ void solve_mirrored(DoubleBody& body, const std::vector<Triangle>& images, const
       const int i = half[ii];
       Eigen::Matrix<double, 1, 6> phi;
       Eigen::Matrix<double, 3, 6> vel;
-      centroid_flow(body, images, rhs, ratio, i, phi, vel);
+      centroid_flow(body, panels, images, rhs, i, phi, vel);
       body.potential.row(i) = phi;
       body.velocity[i] = vel;
       // The partner: phi even (symmetric modes) or odd, the velocity mirrored in y and, for the
@@ -237,13 +221,16 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
     body.areas.push_back(f.area_m2);
   }
   const int n = int(body.panels.size());
-  std::vector<Triangle> images(n);
+  // Each panel and its image in the waterplane, with source_triangle's point-independent
+  // parts computed once.
+  const double ratio = options.panel.far_field_ratio;
+  std::vector<SourcePanel> panels(n), images(n);
   for (int k = 0; k < n; ++k) {
     const Triangle& t = body.panels[k];
-    images[k] = {body.image(t[0]), body.image(t[2]), body.image(t[1])};
+    panels[k] = source_panel(t, ratio);
+    images[k] = source_panel({body.image(t[0]), body.image(t[2]), body.image(t[1])}, ratio);
   }
 
-  const double ratio = options.panel.far_field_ratio;
   Eigen::MatrixXd rhs(n, 6);
   for (int k = 0; k < n; ++k) {
     rhs.block<1, 3>(k, 0) = body.normals[k].transpose();
@@ -251,7 +238,7 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
   }
   const std::vector<int> partner = options.use_symmetry ? mirror_partners(body, reference_point) : std::vector<int>{};
   if (!partner.empty()) {
-    solve_mirrored(body, images, partner, rhs, options, density_kg_m3);
+    solve_mirrored(body, panels, images, partner, rhs, options, density_kg_m3);
     return body;
   }
 
@@ -261,13 +248,13 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
   parallel_for(n, options.threads, [&](int begin, int end) {
     for (int j = begin; j < end; ++j) {
       for (int i = 0; i < n; ++i) {
-        const SourceInfluence a = source_triangle(body.panels[j], body.centroids[i], ratio);
-        const SourceInfluence b = source_triangle(images[j], body.centroids[i], ratio);
+        const SourceInfluence a = source_triangle(panels[j], body.centroids[i]);
+        const SourceInfluence b = source_triangle(images[j], body.centroids[i]);
         normal_influence(i, j) = body.normals[i].dot(a.velocity + b.velocity);
         if (i == j) self_potential[j] = a.potential;
       }
       // The fluid side of an outward source sheet sees +sigma/2 (removes round-off).
-      normal_influence(j, j) += 0.5 - body.normals[j].dot(source_triangle(body.panels[j], body.centroids[j], ratio).velocity);
+      normal_influence(j, j) += 0.5 - body.normals[j].dot(source_triangle(panels[j], body.centroids[j]).velocity);
     }
   });
   std::vector<int> every(n);
@@ -283,7 +270,7 @@ DoubleBody solve_double_body(const TriangleMesh& hull, const Placement<double>& 
     for (int i = begin; i < end; ++i) {
       Eigen::Matrix<double, 1, 6> phi;
       Eigen::Matrix<double, 3, 6> vel;
-      centroid_flow(body, images, rhs, ratio, i, phi, vel);
+      centroid_flow(body, panels, images, rhs, i, phi, vel);
       body.potential.row(i) = phi;
       body.velocity[i] = vel;
     }

@@ -14,6 +14,7 @@
 
 #include "dissel/core/dense_solve.h"
 #include "dissel/core/error.h"
+#include "parallel_for.h"
 
 namespace dissel {
 
@@ -77,22 +78,18 @@ SourceInfluence source_triangle_exact(const Triangle& tri, const Eigen::Vector3d
   return out;
 }
 
-SourceInfluence source_triangle_far(const Triangle& tri, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d c = (tri[0] + tri[1] + tri[2]) / 3.0;
-  const double area = 0.5 * (tri[1] - tri[0]).cross(tri[2] - tri[0]).norm();
-  // Second moment about the centroid: integral of d d^T dS = area/12 * sum d_k d_k^T.
-  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
-  for (const auto& v : tri) q += (v - c) * (v - c).transpose();
-  q *= area / 12.0;
+namespace {
 
-  // 1/|R - d| = 1/R + R.d/R^3 + (3 (R.d)^2 - R^2 d^2)/(2 R^5) + ..., integrated over d.
+// The far-field expansion from the panel's moments: 1/|R - d| = 1/R + R.d/R^3 +
+// (3 (R.d)^2 - R^2 d^2)/(2 R^5) + ..., integrated over d.
+SourceInfluence far_from_moments(const Eigen::Vector3d& c, double area, const Eigen::Matrix3d& q, double tr,
+                                 const Eigen::Vector3d& p) {
   const Eigen::Vector3d big_r = p - c;
   const double r2 = big_r.squaredNorm();
   const double r1 = std::sqrt(r2);
   const double r3 = r2 * r1, r5 = r3 * r2, r7 = r5 * r2;
   const Eigen::Vector3d qr = q * big_r;
   const double rqr = big_r.dot(qr);
-  const double tr = q.trace();
   const double integral = area / r1 + 0.5 * (3.0 * rqr / r5 - tr / r3);
   const Eigen::Vector3d gradient =
       -area * big_r / r3 + 0.5 * (6.0 * qr / r5 - 15.0 * rqr * big_r / r7 + 3.0 * tr * big_r / r5);
@@ -103,12 +100,37 @@ SourceInfluence source_triangle_far(const Triangle& tri, const Eigen::Vector3d& 
   return out;
 }
 
-SourceInfluence source_triangle(const Triangle& tri, const Eigen::Vector3d& p,
-                                double far_field_ratio) {
-  const Eigen::Vector3d c = (tri[0] + tri[1] + tri[2]) / 3.0;
+}  // namespace
+
+SourcePanel source_panel(const Triangle& tri, double far_field_ratio) {
+  SourcePanel panel;
+  panel.triangle = tri;
+  panel.centroid = (tri[0] + tri[1] + tri[2]) / 3.0;
+  panel.area = 0.5 * (tri[1] - tri[0]).cross(tri[2] - tri[0]).norm();
+  // Second moment about the centroid: integral of d d^T dS = area/12 * sum d_k d_k^T.
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  for (const auto& v : tri) q += (v - panel.centroid) * (v - panel.centroid).transpose();
+  q *= panel.area / 12.0;
+  panel.second_moment = q;
+  panel.second_moment_trace = q.trace();
   const double limit = far_field_ratio * diameter(tri);
-  if ((p - c).squaredNorm() > limit * limit) return source_triangle_far(tri, p);
-  return source_triangle_exact(tri, p);
+  panel.far_limit_squared = limit * limit;
+  return panel;
+}
+
+SourceInfluence source_triangle(const SourcePanel& panel, const Eigen::Vector3d& p) {
+  if ((p - panel.centroid).squaredNorm() > panel.far_limit_squared)
+    return far_from_moments(panel.centroid, panel.area, panel.second_moment, panel.second_moment_trace, p);
+  return source_triangle_exact(panel.triangle, p);
+}
+
+SourceInfluence source_triangle_far(const Triangle& tri, const Eigen::Vector3d& p) {
+  const SourcePanel panel = source_panel(tri);
+  return far_from_moments(panel.centroid, panel.area, panel.second_moment, panel.second_moment_trace, p);
+}
+
+SourceInfluence source_triangle(const Triangle& tri, const Eigen::Vector3d& p, double far_field_ratio) {
+  return source_triangle(source_panel(tri, far_field_ratio), p);
 }
 
 Eigen::MatrixXd generalised_normals(const TriangleMesh& mesh,
@@ -183,16 +205,20 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
   // Column j holds the influence of panel j, so the inner loop runs down a column.
   Eigen::MatrixXd potential_influence(n_panels, n_panels);
   Eigen::MatrixXd normal_influence(n_panels, n_panels);
-  for (int j = 0; j < n_panels; ++j) {
-    for (int i = 0; i < n_panels; ++i) {
-      const SourceInfluence inf = source_triangle(tris[j], centroids[i], options.far_field_ratio);
-      potential_influence(i, j) = inf.potential;
-      normal_influence(i, j) = normals[i].dot(inf.velocity);
+  std::vector<SourcePanel> panels(n_panels);
+  for (int k = 0; k < n_panels; ++k) panels[k] = source_panel(tris[k], options.far_field_ratio);
+  detail::parallel_for(n_panels, 0, [&](int begin, int end) {
+    for (int j = begin; j < end; ++j) {
+      for (int i = 0; i < n_panels; ++i) {
+        const SourceInfluence inf = source_triangle(panels[j], centroids[i]);
+        potential_influence(i, j) = inf.potential;
+        normal_influence(i, j) = normals[i].dot(inf.velocity);
+      }
+      // The jump of the normal velocity across a source sheet is sigma; the fluid side of an
+      // outward mesh sees +sigma/2 (the exact formula gives it too, this removes round-off).
+      normal_influence(j, j) = 0.5;
     }
-    // The jump of the normal velocity across a source sheet is sigma; the fluid side of an
-    // outward mesh sees +sigma/2 (the exact formula gives it too, this removes round-off).
-    normal_influence(j, j) = 0.5;
-  }
+  });
   if (options.curvature_correction) {
     // Over a paraboloidal patch z = -(k1 x^2 + k2 y^2)/2 under a panel, the normal velocity
     // at its centre is (1/4 pi) * integral of (k1 x^2 + k2 y^2)/(2 r^3) dS, which is

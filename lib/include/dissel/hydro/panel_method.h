@@ -42,6 +42,21 @@ SourceInfluence source_triangle(const std::array<Eigen::Vector3d, 3>& triangle,
                                 const Eigen::Vector3d& field_point,
                                 double far_field_ratio = kDefaultFarFieldRatio);
 
+// A triangle with the parts of source_triangle that do not depend on the field point
+// computed once (centroid, area, second moment, the far-field distance): the same values as
+// source_triangle bit for bit, at a fraction of its cost in the influence loops, where each
+// panel meets every collocation point.
+struct SourcePanel {
+  std::array<Eigen::Vector3d, 3> triangle;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  // integral of d d^T dS about the centroid
+  double area = 0.0, second_moment_trace = 0.0;
+  double far_limit_squared = 0.0;  // (far_field_ratio * diameter)^2
+};
+SourcePanel source_panel(const std::array<Eigen::Vector3d, 3>& triangle,
+                         double far_field_ratio = kDefaultFarFieldRatio);
+SourceInfluence source_triangle(const SourcePanel& panel, const Eigen::Vector3d& field_point);
+
 // The solution of the six radiation (Kirchhoff) problems dphi_j/dn = n_j, with n the
 // outward normal of the body (into the fluid), n_{1..3} the normal itself and
 // n_{4..6} = (x - reference_point) x n. Columns are the modes surge, sway, heave, roll,
@@ -76,7 +91,8 @@ struct PanelOptions {
 };
 
 // Collocation at the panel centroids, all influences evaluated with source_triangle, and
-// one dense LU factorisation (Eigen::PartialPivLU) for the six right-hand sides together.
+// one dense LU factorisation (LAPACK's dgetrf, core/dense_solve.h) for the six right-hand
+// sides together.
 // Cost: N^2 influence evaluations and (2/3) N^3 flops; memory two N x N matrices.
 // The mesh must be closed and outward (validate_and_orient). Throws InputError for what is
 // cheap to check: no facets, degenerate facets, non-positive enclosed volume.
