@@ -46,6 +46,33 @@ TEST(Rudder, SpecFormulasStraightAhead) {
   EXPECT_LT(out.wrench.moment.z(), 0.0);  // positive rudder turns the bow to starboard
 }
 
+// The declared hull interaction (forces.rudder.hull_interaction) in MMG's published form
+// (Yasukawa & Yoshimura 2015): straight ahead X_R = -(1 - t_R) F_N sin(delta),
+// Y_R = (1 + a_H) F_N cos(delta), and the yaw moment about midships
+// (x_R + a_H x_H) F_N cos(delta), so that its lever is (x_R + a_H x_H) / (1 + a_H), between
+// the blade and x_H. With the KVLCC2's constants, under drift and yaw too.
+TEST(Rudder, DeclaredHullInteractionIsMmgsForm) {
+  Ship plain = one_rudder_ship();
+  Ship with = plain;
+  with.forces.rudder.hull_interaction = {0.387, 0.312, -0.464};
+  const double lpp = plain.particulars.length_pp_m, x_mid = 0.5 * lpp;
+  const Eigen::Vector3d& cog = plain.centre_of_gravity_m;
+  ModelParameters<double> p;
+  p.slipstream_factor = 1.6;
+  for (const auto& k : {moving(5.0, 0.0, 0.0), moving(5.0, 0.4, -0.01)}) {
+    const double delta = 20 * kDeg;
+    const auto a = rudder_forces(plain, cog, p, k, delta, PropellerOutput<double>{});
+    const auto b = rudder_forces(with, cog, p, k, delta, PropellerOutput<double>{});
+    EXPECT_NEAR(b.wrench.force.x(), (1.0 - 0.387) * a.wrench.force.x(), 1e-12 * std::abs(a.wrench.force.x()));
+    EXPECT_NEAR(b.wrench.force.y(), 1.312 * a.wrench.force.y(), 1e-12 * std::abs(a.wrench.force.y()));
+    // The lever of the side force about midships (yaw moment about midships / side force).
+    const double x_r = plain.rudders.front().position_m.x() - x_mid, x_h = -0.464 * lpp;
+    const double lever = (b.wrench.moment.z() - (x_mid - cog.x()) * b.wrench.force.y()) / b.wrench.force.y();
+    EXPECT_NEAR(lever, (x_r + 0.312 * x_h) / 1.312, 1e-9 * lpp);
+    EXPECT_DOUBLE_EQ(b.effective_area_m2, a.effective_area_m2);
+  }
+}
+
 TEST(Rudder, DriftAndYawRateEnterTheAngleOfAttack) {
   const Ship ship = one_rudder_ship();
   const Rudder& rd = ship.rudders.front();

@@ -652,6 +652,19 @@ INSTANTIATE_TEST_SUITE_P(
               "/forces/rudder/mmg/gamma_r_plus", "no such key"},
         Fault{"MmgRudderTrOne", [](Json& j) { at(j, "/forces/rudder/mmg/t_r") = 1.0; },
               "/forces/rudder/mmg/t_r", "1.0"},
+        Fault{"HullInteractionOnTheMmgRudder",
+              [](Json& j) { at(j, "/forces/rudder/hull_interaction") = {{"t_r", 0.3}}; },
+              "/forces/rudder/hull_interaction", ""},
+        Fault{"HullInteractionTrOne",
+              [](Json& j) {
+                at(j, "/forces/rudder") = {{"model", "blocking"}, {"hull_interaction", {{"t_r", 1.0}}}};
+              },
+              "/forces/rudder/hull_interaction/t_r", "1.0"},
+        Fault{"HullInteractionUnknownKey",
+              [](Json& j) {
+                at(j, "/forces/rudder") = {{"model", "blocking"}, {"hull_interaction", {{"x_h", -0.46}}}};
+              },
+              "/forces/rudder/hull_interaction/x_h", "the unknown key \"x_h\""},
         Fault{"MmgRudderZeroLiftGradient",
               [](Json& j) { at(j, "/forces/rudder/mmg/f_alpha") = 0.0; },
               "/forces/rudder/mmg/f_alpha", "0.0"},

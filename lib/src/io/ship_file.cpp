@@ -425,6 +425,14 @@ RudderModelSpec read_rudder_model(const Object& o) {
   if (auto v = o.optional("inflow_angle")) r.inflow_angle = v->choice({"geometric", "hull_flow"});
   refuse_without(o, "normal_force_slope", r.model == "blocking", "\"model\": \"blocking\"");
   if (auto v = o.optional("normal_force_slope")) r.normal_force_slope = v->choice({"flat_plate", "aspect_ratio"});
+  refuse_without(o, "hull_interaction", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\" (MMG's has its own)");
+  if (auto v = o.optional("hull_interaction")) {
+    const Object h = v->object({"t_r", "a_h", "x_h_nd"});
+    RudderModelSpec::HullInteraction& hi = r.hull_interaction;
+    if (auto t = h.optional("t_r")) hi.t_r = t->from_up_to(0.0, 1.0, false, "a steering resistance deduction t_R in [0, 1)");
+    if (auto a = h.optional("a_h")) hi.a_h = a->from_up_to(-1.0, 2.0, true, "a rudder force increase factor a_H in [-1, 2]");
+    if (auto x = h.optional("x_h_nd")) hi.x_h_nd = x->from_up_to(-1.0, 1.0, true, "x'_H in [-1, 1] of Lpp from midships");
+  }
   refuse_without(o, "mmg", mmg, "\"model\": \"mmg\"");
   if (mmg) r.mmg = read_coefficients(o["mmg"], kMmgRudder);
   return r;
@@ -527,7 +535,8 @@ ForcesSpec read_forces(const Object& o) {
   ForcesSpec f;
   if (auto v = o.optional("hull")) f.hull = read_hull_forces(v->object({"model", "mmg", "dissel"}));
   if (auto v = o.optional("rudder")) {
-    f.rudder = read_rudder_model(v->object({"model", "inflow", "actuator_disk_kappa", "normal_force_slope", "inflow_angle", "mmg"}));
+    f.rudder = read_rudder_model(
+        v->object({"model", "inflow", "actuator_disk_kappa", "normal_force_slope", "inflow_angle", "hull_interaction", "mmg"}));
   }
   if (auto v = o.optional("propulsion")) {
     f.propulsion = read_propulsion(v->object({"wake_fraction", "thrust_deduction", "wake_c1",
@@ -585,6 +594,10 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
     }
     if (f.rudder.model == "blocking") rudder["normal_force_slope"] = f.rudder.normal_force_slope;
     rudder["inflow_angle"] = f.rudder.inflow_angle;
+    if (f.rudder.hull_interaction.declared()) {
+      const RudderModelSpec::HullInteraction& hi = f.rudder.hull_interaction;
+      rudder["hull_interaction"] = {{"t_r", hi.t_r}, {"a_h", hi.a_h}, {"x_h_nd", hi.x_h_nd}};
+    }
   }
   const PropulsionSpec& p = f.propulsion;
   j["propulsion"] = {{"wake_fraction", p.wake_fraction},

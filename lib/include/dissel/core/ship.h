@@ -156,6 +156,16 @@ struct RudderModelSpec {
   // the blade's depth (Kutta: along the centreplane), times the lift fraction (the hull's
   // flow straightening, computed; needs forces.hull.model "dissel" with lift).
   std::string inflow_angle = "geometric";
+  // "blocking" and "low_aspect_lift": the hull's part in the rudder force, which neither the
+  // potential-flow hull (its flow has no rudder in it) nor the blade computes, declared as
+  // MMG measures it in captive tests with and without the rudder (MmgRudderConstants'
+  // t_r, a_h, x_h_nd): the blade's surge force times (1 - t_R), and a side force a_H times
+  // the blade's on the hull at x'_H of Lpp from midships, on the centreplane at the blade's
+  // depth. All zero by default: the spec's rudder.
+  struct HullInteraction {
+    double t_r = 0, a_h = 0, x_h_nd = 0;
+    bool declared() const { return t_r != 0.0 || a_h != 0.0; }
+  } hull_interaction;
   MmgRudderConstants mmg;
 };
 

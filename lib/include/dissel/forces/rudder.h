@@ -160,6 +160,17 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
       const T normal = dynamic_pressure * area * T(rudder_normal_force_slope(spec, rudder)) * sin(alpha);
       f << -normal * sin(delta), normal * cos(delta), T(0.0);
     }
+    if (spec.hull_interaction.declared()) {
+      // The declared hull interaction (RudderModelSpec::HullInteraction, as MMG's
+      // X_R = -(1 - t_R) F_N sin(delta) and Y_H,R = a_H F_N cos(delta) at x_H): the hull's
+      // share of the blade's side force acts on the centreplane at x'_H, the blade's depth.
+      const RudderModelSpec::HullInteraction& hi = spec.hull_interaction;
+      const Vector3<T> f_hull(T(0.0), T(hi.a_h) * f.y(), T(0.0));
+      const Vector3<T> r_hull(T(0.5 * lpp + hi.x_h_nd * lpp - cog_hull_m.x()), T(0.0), r.z());
+      f.x() *= T(1.0 - hi.t_r);
+      out.wrench.force += f_hull;
+      out.wrench.moment += r_hull.cross(f_hull);
+    }
     out.wrench.force += f;
     out.wrench.moment += r.cross(f);  // [12]: C3 = Fy R3 with R3 = x_r - x_c; roll from the depth
     out.effective_area_m2 += area;
