@@ -1,11 +1,11 @@
 #include "dissel/forces/dissel_hull.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 #include "dissel/core/error.h"
@@ -18,27 +18,30 @@
 namespace dissel {
 namespace {
 
-// A key that changes with anything the precomputed data depend on.
+// The key of the in-process cache: the bytes of everything the precomputed data depend on
+// (the mesh, the rest placement, G, the water, the mass and roll gyradius, Lpp, the rudders'
+// positions, the options), so that the map compares content, never a hash of it.
 std::string cache_key(const Ship& ship, const Eigen::Vector3d& cog, const Placement<double>& rest) {
-  std::size_t h = 1469598103934665603ull;
-  auto mix = [&h](double v) {
-    h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-  };
-  for (const auto& v : ship.hull.vertices) mix(v.x()), mix(v.y()), mix(v.z());
-  for (const auto& t : ship.hull.triangles) mix(t[0]), mix(t[1]), mix(t[2]);
-  for (int i = 0; i < 9; ++i) mix(rest.rotation(i));
-  mix(rest.translation.x()), mix(rest.translation.y()), mix(rest.translation.z());
-  mix(cog.x()), mix(cog.y()), mix(cog.z());
-  mix(ship.water.density_kg_m3), mix(ship.water.kinematic_viscosity_m2_s), mix(ship.water.gravity_m_s2);
-  mix(ship.mass_kg);
-  mix(ship.radii_of_gyration_m.x());
-  mix(ship.particulars.length_pp_m);
-  for (const Rudder& rd : ship.rudders) mix(rd.position_m.x()), mix(rd.position_m.y()), mix(rd.position_m.z());
+  std::string key;
+  auto put = [&key](double v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  auto put_int = [&key](std::int64_t v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put_int(std::int64_t(ship.hull.vertices.size()));
+  for (const auto& v : ship.hull.vertices) put(v.x()), put(v.y()), put(v.z());
+  put_int(std::int64_t(ship.hull.triangles.size()));
+  for (const auto& t : ship.hull.triangles) put_int(t[0]), put_int(t[1]), put_int(t[2]);
+  for (int i = 0; i < 9; ++i) put(rest.rotation(i));
+  put(rest.translation.x()), put(rest.translation.y()), put(rest.translation.z());
+  put(cog.x()), put(cog.y()), put(cog.z());
+  put(ship.water.density_kg_m3), put(ship.water.kinematic_viscosity_m2_s), put(ship.water.gravity_m_s2);
+  put(ship.mass_kg);
+  put(ship.radii_of_gyration_m.x());
+  put(ship.particulars.length_pp_m);
+  put_int(std::int64_t(ship.rudders.size()));
+  for (const Rudder& rd : ship.rudders) put(rd.position_m.x()), put(rd.position_m.y()), put(rd.position_m.z());
   const DisselHullOptions& o = ship.forces.hull.dissel;
-  mix(o.lift), mix(o.friction), mix(o.form_factor), mix(o.curvature_correction), mix(o.kirchhoff_anchor);
-  std::ostringstream key;
-  key << h << ':' << o.wave_resistance << ':' << ship.hull.triangles.size();
-  return key.str();
+  put_int(o.lift), put_int(o.friction), put(o.form_factor), put_int(o.curvature_correction), put_int(o.kirchhoff_anchor);
+  key += o.wave_resistance;
+  return key;
 }
 
 struct CentreplaneProfile {
