@@ -71,7 +71,9 @@ std::string code_file() {
   return "/proc/self/exe";
 }
 
-// The program's identity: a hash of the whole file that holds this code (computed once).
+// The program's identity: a hash of the whole file that holds this code (computed once);
+// empty when that file cannot be read (replaced or deleted while running), and then the
+// cache is not used, since nothing would tell two programs apart.
 const std::string& program_identity() {
   static const std::string identity = [] {
     const std::string path = code_file();
@@ -79,7 +81,7 @@ const std::string& program_identity() {
     std::ostringstream bytes;
     bytes << in.rdbuf();
     const std::string content = bytes.str();
-    if (!in || content.empty()) return std::string("unreadable program ") + path;
+    if (!in || content.empty()) return std::string();
     char text[64];
     std::snprintf(text, sizeof text, "program %016llx:%zu", static_cast<unsigned long long>(hash_bytes(content)),
                   content.size());
@@ -301,8 +303,8 @@ DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<do
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   auto solve = [&] { return solve_double_body(hull, rest, reference_point, density_kg_m3, options); };
-  if (!s.enabled || s.directory.empty()) {
-    last_outcome = {"off", "", ""};
+  if (!s.enabled || s.directory.empty() || program_identity().empty()) {
+    last_outcome = {"off", s.enabled && !s.directory.empty() ? "the program file is unreadable" : "", ""};
     say(s, "solving the double body of the potential-flow hull (no cache)");
     return solve();
   }
