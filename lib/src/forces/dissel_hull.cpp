@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "dissel/core/error.h"
+#include "dissel/core/interpolation.h"
 #include "dissel/geometry/clip.h"
 #include "dissel/geometry/submerged.h"
 #include "dissel/hydro/double_body_cache.h"
@@ -222,17 +223,12 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
     // carries to a blade close behind (rudder.h). (The lattice's own induced velocity at a point of its
     // wake plane is not used: between the discrete trailing legs it swings with the distance
     // to the nearest one, by a factor of 3 and in sign at the KVLCC2's rudder.)
-    const std::vector<PlanformStation>& st = profile.stations;
+    std::vector<double> station_depth, station_x_te;
+    for (const PlanformStation& st : profile.stations) station_depth.push_back(st.s_m), station_x_te.push_back(st.x_te_m);
     for (const Rudder& rd : ship.rudders) {
-      const Eigen::Vector3d rel = rd.position_m - g.origin;
-      const double depth = std::clamp(g.span_axis.dot(rel), st.front().s_m, st.back().s_m);
-      double x_te = st.back().x_te_m;
-      for (std::size_t k = 1; k < st.size(); ++k) {
-        if (depth > st[k].s_m) continue;
-        const double f = (depth - st[k - 1].s_m) / std::max(1e-12, st[k].s_m - st[k - 1].s_m);
-        x_te = st[k - 1].x_te_m + f * (st[k].x_te_m - st[k - 1].x_te_m);
-        break;
-      }
+      const double depth =
+          std::clamp(g.span_axis.dot(rd.position_m - g.origin), station_depth.front(), station_depth.back());
+      const double x_te = interpolate_held(station_depth, station_x_te, depth);
       d.rudder_trailing_edge_x_m.push_back(surface.point(x_te, depth).x());
     }
   }

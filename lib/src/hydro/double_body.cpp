@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <thread>
 #include <utility>
 
 #include "dissel/core/dense_solve.h"

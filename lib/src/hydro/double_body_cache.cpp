@@ -29,9 +29,10 @@ constexpr std::string_view kMagic = "dissel double body\n";
 constexpr std::uint32_t kFormatVersion = 1;
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 
+constexpr int kMaxEntries = 32;  // the newest entries a folder keeps
+
 std::mutex settings_mutex;
 HullCacheSettings settings_value;
-thread_local HullCacheOutcome last_outcome;
 
 // A 64-bit hash of bytes (8-byte words mixed with multiply-rotate, the tail byte-wise, the
 // length folded in): the file name of an entry and its checksum. Not cryptographic: the key
@@ -250,7 +251,7 @@ std::string_view payload_in(std::string_view entry, const std::string& key) {
   return r.get_view(payload_size);
 }
 
-// Keeps the newest kMaxHullCacheEntries entries of the folder.
+// Keeps the newest kMaxEntries entries of the folder.
 void prune(const fs::path& folder) {
   std::error_code ec;
   std::vector<std::pair<fs::file_time_type, fs::path>> entries;
@@ -260,9 +261,9 @@ void prune(const fs::path& folder) {
     const auto t = fs::last_write_time(e.path(), ec);
     if (!ec) entries.emplace_back(t, e.path());
   }
-  if (int(entries.size()) <= kMaxHullCacheEntries) return;
+  if (int(entries.size()) <= kMaxEntries) return;
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (std::size_t i = kMaxHullCacheEntries; i < entries.size(); ++i) fs::remove(entries[i].second, ec);
+  for (std::size_t i = std::size_t(kMaxEntries); i < entries.size(); ++i) fs::remove(entries[i].second, ec);
 }
 
 void say(const HullCacheSettings& s, const std::string& line) {
@@ -292,8 +293,6 @@ std::string default_hull_cache_directory() {
   return {};
 }
 
-HullCacheOutcome last_hull_cache_outcome() { return last_outcome; }
-
 DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<double>& rest,
                                     const Eigen::Vector3d& reference_point, double density_kg_m3,
                                     const DoubleBodyOptions& options) {
@@ -304,7 +303,6 @@ DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<do
   };
   auto solve = [&] { return solve_double_body(hull, rest, reference_point, density_kg_m3, options); };
   if (!s.enabled || s.directory.empty() || program_identity().empty()) {
-    last_outcome = {"off", s.enabled && !s.directory.empty() ? "the program file is unreadable" : "", ""};
     say(s, "solving the double body of the potential-flow hull (no cache)");
     return solve();
   }
@@ -312,17 +310,14 @@ DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<do
   char name[64];
   std::snprintf(name, sizeof name, "double-body-%016llx.bin", static_cast<unsigned long long>(hash_bytes(key)));
   const fs::path path = fs::path(s.directory) / name;
-  HullCacheOutcome outcome{"miss", "", path.string()};
   std::error_code ec;
   if (fs::exists(path, ec)) {
     try {
       const std::string entry = read_file(path.string());
       DoubleBody body = body_of(payload_in(entry, key), hull.triangles.size());
-      last_outcome = {"hit", "", path.string()};
       say(s, "potential-flow hull read from the cache (" + path.string() + ")");
       return body;
     } catch (const std::exception& e) {
-      outcome = {"rebuilt", e.what(), path.string()};
       if (s.progress)
         std::cerr << "dissel: warning: cache entry " << path.string() << " not used (" << e.what()
                   << "); solving again" << std::endl;
@@ -345,9 +340,7 @@ DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<do
       std::cerr << "dissel: warning: the hull cache folder " << s.directory << " is not writable (" << e.what()
                 << "); going on without it" << std::endl;
     });
-    outcome = {"unwritable", e.what(), path.string()};
   }
-  last_outcome = outcome;
   return body;
 }
 

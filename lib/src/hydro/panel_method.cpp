@@ -82,9 +82,10 @@ namespace {
 
 // The far-field expansion from the panel's moments: 1/|R - d| = 1/R + R.d/R^3 +
 // (3 (R.d)^2 - R^2 d^2)/(2 R^5) + ..., integrated over d.
-SourceInfluence far_from_moments(const Eigen::Vector3d& c, double area, const Eigen::Matrix3d& q, double tr,
-                                 const Eigen::Vector3d& p) {
-  const Eigen::Vector3d big_r = p - c;
+SourceInfluence far_from_moments(const SourcePanel& panel, const Eigen::Vector3d& p) {
+  const double area = panel.area, tr = panel.second_moment_trace;
+  const Eigen::Matrix3d& q = panel.second_moment;
+  const Eigen::Vector3d big_r = p - panel.centroid;
   const double r2 = big_r.squaredNorm();
   const double r1 = std::sqrt(r2);
   const double r3 = r2 * r1, r5 = r3 * r2, r7 = r5 * r2;
@@ -120,13 +121,12 @@ SourcePanel source_panel(const Triangle& tri, double far_field_ratio) {
 
 SourceInfluence source_triangle(const SourcePanel& panel, const Eigen::Vector3d& p) {
   if ((p - panel.centroid).squaredNorm() > panel.far_limit_squared)
-    return far_from_moments(panel.centroid, panel.area, panel.second_moment, panel.second_moment_trace, p);
+    return far_from_moments(panel, p);
   return source_triangle_exact(panel.triangle, p);
 }
 
 SourceInfluence source_triangle_far(const Triangle& tri, const Eigen::Vector3d& p) {
-  const SourcePanel panel = source_panel(tri);
-  return far_from_moments(panel.centroid, panel.area, panel.second_moment, panel.second_moment_trace, p);
+  return far_from_moments(source_panel(tri), p);
 }
 
 SourceInfluence source_triangle(const Triangle& tri, const Eigen::Vector3d& p, double far_field_ratio) {

@@ -11,7 +11,7 @@
 // (a hash of the key) only says where to look. An entry that is unreadable, truncated,
 // corrupt, from another format or for another key is rebuilt and overwritten, never used.
 // Entries are written atomically (io/atomic_file.h), so processes running side by side (a
-// sweep, ctest -j) may share the folder; the folder keeps the newest kMaxEntries.
+// sweep, ctest -j) may share the folder; the folder keeps the newest 32 entries.
 //
 // The cache is off unless a program turns it on (the dissel command does, unless --no-cache):
 // a library user's process writes nothing to disk by default.
@@ -43,15 +43,5 @@ std::string default_hull_cache_directory();
 DoubleBody solve_double_body_cached(const TriangleMesh& hull, const Placement<double>& rest,
                                     const Eigen::Vector3d& reference_point, double density_kg_m3,
                                     const DoubleBodyOptions& options = {});
-
-// What the last solve_double_body_cached call of this thread did: "off" (cache disabled),
-// "hit", "miss" (solved and written), "rebuilt" (an entry was there but was not usable:
-// `reason` says why) or "unwritable".
-struct HullCacheOutcome {
-  std::string what = "off", reason, path;
-};
-HullCacheOutcome last_hull_cache_outcome();
-
-inline constexpr int kMaxHullCacheEntries = 32;
 
 }  // namespace dissel
