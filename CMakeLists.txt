@@ -52,6 +52,19 @@ if(DISSEL_SANITIZE)
   target_link_options(dissel_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Extra compile flags for the driver code only: the test programs and the command-line
+# program's own units, not the libraries they call. scripts/test.sh's sanitizer stage sets
+# -O0 here: those units are mostly template instantiation (gtest, CLI11, nlohmann/json,
+# Eigen) and compile in about half the time at -O0, while the computation they drive stays in
+# the libraries at the build type's level. The sanitizers instrument them either way.
+set(DISSEL_DRIVER_CXX_FLAGS "" CACHE STRING
+    "Extra compile flags for the test programs and the dissel program's own units (not the libraries)")
+add_library(dissel_driver_flags INTERFACE)
+if(DISSEL_DRIVER_CXX_FLAGS)
+  separate_arguments(_dissel_driver_flags UNIX_COMMAND "${DISSEL_DRIVER_CXX_FLAGS}")
+  target_compile_options(dissel_driver_flags INTERFACE ${_dissel_driver_flags})
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(calibration)
 add_subdirectory(tools)

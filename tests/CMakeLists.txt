@@ -15,7 +15,7 @@ endif()
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings
+  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings dissel_driver_flags
                         GTest::gtest GTest::gtest_main)
   # The dissel processes that the CLI and report tests start keep the potential-flow hull's
   # precompute in the build tree's own cache folder, not the user's (hydro/double_body_cache.h).

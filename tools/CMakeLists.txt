@@ -1,7 +1,7 @@
 file(GLOB DISSEL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dissel/*.cpp)
 add_executable(dissel_cli ${DISSEL_CLI_SOURCES})
 set_target_properties(dissel_cli PROPERTIES OUTPUT_NAME dissel)
-target_link_libraries(dissel_cli PRIVATE dissel::dissel dissel::calibration CLI11::CLI11 dissel_warnings)
+target_link_libraries(dissel_cli PRIVATE dissel::dissel dissel::calibration CLI11::CLI11 dissel_warnings dissel_driver_flags)
 
 # dissel report's reproducibility section: the version from project(), and the git commit of
 # the source tree at build time (regenerated at every build, rewritten only when it changes).
