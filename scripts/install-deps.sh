@@ -2,12 +2,13 @@
 # Installs the Debian 12 packages dissel needs, only those that are missing.
 # Run as root (or with sudo available). Used by scripts/run.sh and scripts/test.sh.
 # lld: the sanitizer stage of scripts/test.sh links with it (a third of ld.bfd's time there).
+# chromium: dissel report prints report.pdf with it; poppler-utils: the report test reads that PDF.
 # chromium: the report test opens the HTML report in headless Chromium (docs/report.md).
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev nlohmann-json3-dev
           libgtest-dev libcli11-dev libbenchmark-dev libopenblas-dev
-          clang libclang-rt-14-dev lld gnuplot-nox chromium)
+          clang libclang-rt-14-dev lld gnuplot-nox chromium poppler-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

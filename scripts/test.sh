@@ -28,8 +28,14 @@ if [ ! -f build-sanitize/CMakeCache.txt ]; then
   if command -v ninja >/dev/null; then generator=(-G Ninja); fi
   if command -v clang++ >/dev/null; then generator+=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang); fi
 fi
-cmake "${generator[@]}" -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DDISSEL_SANITIZE=ON \
-  -DDISSEL_BUILD_BENCHMARKS=OFF >/dev/null
+# The driver code (the test programs and the CLI's own units) at -O0: mostly template
+# instantiation (gtest, CLI11, nlohmann/json, Eigen), it compiles in about half the time,
+# while the libraries it drives stay at -O1 (docs/performance.md). Linked by lld where it is
+# installed (a third of ld.bfd's time for these instrumented programs).
+linker=()
+if [ ! -f build-sanitize/CMakeCache.txt ] && command -v ld.lld >/dev/null; then linker=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld); fi
+cmake "${generator[@]}" "${linker[@]}" -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 \
+  -DDISSEL_SANITIZE=ON -DDISSEL_BUILD_BENCHMARKS=OFF -DDISSEL_DRIVER_CXX_FLAGS=-O0 >/dev/null
 cmake --build build-sanitize -j"$jobs"
 # The tests that build a potential-flow hull from a ship file of data/ships/ (the Wigley, the
 # 5514) run here on a coarser mesh of the same hull (tests/support/hull_test_ships.h): the

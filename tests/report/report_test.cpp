@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -221,7 +222,7 @@ void check_self_contained(const fs::path& out) {
   std::size_t pngs = 0;
   for (const auto& e : fs::directory_iterator(out / "plots")) pngs += e.path().extension() == ".png";
   EXPECT_EQ(images, pngs);
-  EXPECT_GE(pngs, 9u);  // hull, captive, 6 manoeuvres, inverse
+  EXPECT_GE(pngs, 10u);  // hull, captive parity and drift (and rudder), 6 manoeuvres, inverse
 }
 
 const Json& at(const Json& j, const std::string& pointer) { return j.at(Json::json_pointer(pointer)); }
@@ -285,12 +286,48 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   EXPECT_FALSE(at(r, "/ship/constants").empty());
   ASSERT_EQ(at(r, "/captive").size(), 1u);
   EXPECT_EQ(at(r, "/captive/0/runs").size(), 7u);
-  // E% = (D - S) / D x 100 in every captive cell that has a measurement.
-  for (const auto& run : at(r, "/captive/0/runs"))
+  // E% = (D - S) / D x 100 only where |D| is at least 5 times the component's uncertainty
+  // floor (here its default, 2 % of the largest |D| of the set): the near-zero drift-free run
+  // 1026 has none in sway, yaw and roll. The range-normalised error (D - S) / (max D - min D)
+  // is in every compared cell. The surge is not compared (the data give no propeller rate):
+  // neither error, and the reason.
+  {
+    const Json& set = at(r, "/captive/0");
+    EXPECT_EQ(set.at("error_pct_floor_factor").get<double>(), 5.0);
+    int with_e = 0, without_e = 0;
     for (const char* k : {"sway_kN", "yaw_kNm", "roll_kNm"}) {
-      const double d = run.at(k).at("measured").get<double>(), s = run.at(k).at("predicted").get<double>();
-      EXPECT_NEAR(run.at(k).at("error_pct").get<double>(), (d - s) / d * 100.0, 1e-9);
+      double lo = 1e300, hi = -1e300, biggest = 0;
+      for (const auto& run : set.at("runs")) {
+        const double d = run.at(k).at("measured").get<double>();
+        lo = std::min(lo, d), hi = std::max(hi, d), biggest = std::max(biggest, std::abs(d));
+      }
+      EXPECT_NEAR(set.at("components").at(k).at("uncertainty_floor").get<double>(), 0.02 * biggest, 1e-9 * biggest) << k;
+      EXPECT_TRUE(set.at("components").at(k).at("comparable").get<bool>()) << k;
+      for (const auto& run : set.at("runs")) {
+        const double d = run.at(k).at("measured").get<double>(), s = run.at(k).at("predicted").get<double>();
+        EXPECT_NEAR(run.at(k).at("error_range_pct").get<double>(), (d - s) / (hi - lo) * 100.0, 1e-9) << k;
+        if (std::abs(d) >= 5.0 * 0.02 * biggest) {
+          EXPECT_NEAR(run.at(k).at("error_pct").get<double>(), (d - s) / d * 100.0, 1e-9) << k;
+          ++with_e;
+        } else {
+          EXPECT_TRUE(run.at(k).at("error_pct").is_null()) << k << " " << run.dump();
+          EXPECT_NE(run.at(k).at("error_note").get<std::string>().find("uncertainty floor"), std::string::npos);
+          ++without_e;
+        }
+        if (run.at("run") == "1026") {
+          EXPECT_TRUE(run.at(k).at("error_pct").is_null()) << k;
+        }
+      }
     }
+    EXPECT_GT(with_e, 10);
+    EXPECT_GE(without_e, 3);
+    EXPECT_FALSE(set.at("components").at("surge_kN").at("comparable").get<bool>());
+    EXPECT_NE(set.at("components").at("surge_kN").at("reason").get<std::string>().find("propeller rate"), std::string::npos);
+    for (const auto& run : set.at("runs")) {
+      EXPECT_TRUE(run.at("surge_kN").at("error_pct").is_null());
+      EXPECT_TRUE(run.at("surge_kN").at("error_range_pct").is_null());
+    }
+  }
   // Turning, zigzag, the four IMO runs; every IMO criterion is listed with a result.
   EXPECT_EQ(at(r, "/manoeuvres").size(), 6u);
   EXPECT_EQ(at(r, "/imo/criteria").size(), 7u);
@@ -348,6 +385,84 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   // A checksum the test computes itself, for the campaign file.
   const Proc sum = shell("sha256sum " + quoted((cwd / inputs.at(0).at("path").get<std::string>()).string()), dir_ / "sum.err");
   EXPECT_EQ(sum.out.substr(0, 64), inputs.at(0).at("sha256").get<std::string>());
+  // The summary: every number is the one of the section it summarises (its "from" pointer);
+  // the IMO margins are limit - value; a constant the data did not move is not "fitted".
+  {
+    const Json& sm = at(r, "/summary");
+    ASSERT_FALSE(sm.at("imo").is_null());
+    EXPECT_EQ(sm.at("imo").at("overall"), at(r, "/imo/overall"));
+    ASSERT_EQ(sm.at("imo").at("criteria").size(), at(r, "/imo/criteria").size());
+    for (const auto& c : sm.at("imo").at("criteria")) {
+      const Json& src = at(r, c.at("from").get<std::string>());
+      EXPECT_EQ(c.at("value"), src.at("value"));
+      EXPECT_EQ(c.at("limit"), src.at("limit"));
+      EXPECT_EQ(c.at("result"), src.at("result"));
+      if (c.at("value").is_number()) {
+        EXPECT_NEAR(c.at("margin").get<double>(), src.at("limit").get<double>() - src.at("value").get<double>(), 1e-9);
+        EXPECT_NEAR(c.at("margin_pct").get<double>(), c.at("margin").get<double>() / src.at("limit").get<double>() * 100.0, 1e-9);
+      } else {
+        EXPECT_TRUE(c.at("margin").is_null());
+      }
+    }
+    EXPECT_FALSE(sm.at("imo").at("speed_basis").get<std::string>().empty());
+    int compared = 0;
+    for (const auto& a : sm.at("agreement")) {
+      if (a.at("value").is_null()) continue;
+      EXPECT_EQ(a.at("value"), at(r, a.at("from").get<std::string>())) << a.dump();
+      ++compared;
+    }
+    EXPECT_GE(compared, 4);  // sway, yaw, roll, the inverse, the calibration
+    ASSERT_EQ(sm.at("constants").size(), at(r, "/calibration/constants").size());
+    for (std::size_t i = 0; i < sm.at("constants").size(); ++i) {
+      const Json& k = sm.at("constants")[i];
+      EXPECT_EQ(k.at("value"), at(r, k.at("from").get<std::string>()));
+      const std::string det = k.at("determination").get<std::string>();
+      const Json& src = at(r, "/calibration/constants/" + std::to_string(i));
+      EXPECT_EQ(k.at("name"), src.at("name"));
+      if (src.value("no_effect", false) || !src.value("identifiable", true)) {
+        EXPECT_NE(det, "fitted");
+      }
+    }
+    // The warnings of the report are the first of the summary's.
+    for (std::size_t i = 0; i < r.at("warnings").size(); ++i) EXPECT_EQ(sm.at("warnings").at(i), r.at("warnings").at(i));
+  }
+  // Plot files are named by kind, and every one that report.json names exists and is a PNG.
+  {
+    std::vector<std::string> named;
+    std::function<void(const Json&, const std::string&)> walk = [&](const Json& j, const std::string& key) {
+      if (j.is_string() && j.get<std::string>().rfind("plots/", 0) == 0) named.push_back(j.get<std::string>());
+      if (j.is_object())
+        for (auto it = j.begin(); it != j.end(); ++it) walk(it.value(), it.key());
+      if (j.is_array())
+        for (const auto& e : j) walk(e, key);
+    };
+    walk(r, "");
+    EXPECT_GE(named.size(), 9u);
+    const std::regex kind("plots/(hull|captive-parity-[0-9]+|captive-drift-[0-9]+|captive-rudder-[0-9]+|turning-.+|zigzag-.+|inverse-.+)\\.png");
+    for (const std::string& f : named) {
+      EXPECT_TRUE(std::regex_match(f, kind)) << f;
+      const std::string png = read_text(out() / f);
+      EXPECT_GT(png.size(), 5000u) << f;
+      EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << f;
+    }
+  }
+  // No absolute path in the report but the working directory it records.
+  {
+    std::function<void(const Json&, const std::string&)> walk = [&](const Json& j, const std::string& ptr) {
+      if (j.is_string() && ptr != "/reproducibility/working_directory" && ptr != "/reproducibility/command_line") {
+        const std::string v = j.get<std::string>();
+        for (const std::string& abs : {cwd.string() + "/", std::string(DISSEL_SOURCE_DIR) + "/"}) {
+          EXPECT_NE(v.rfind(abs, 0), 0u) << ptr << ": " << j;
+          EXPECT_EQ(v.find(" " + abs), std::string::npos) << ptr << ": " << j;
+        }
+      }
+      if (j.is_object())
+        for (auto it = j.begin(); it != j.end(); ++it) walk(it.value(), ptr + "/" + it.key());
+      if (j.is_array())
+        for (std::size_t i = 0; i < j.size(); ++i) walk(j[i], ptr + "/" + std::to_string(i));
+    };
+    walk(r, "");
+  }
   // The page (one campaign run for all these checks keeps the test short).
   {
     SCOPED_TRACE("every number of the page is in report.json");
@@ -392,6 +507,41 @@ TEST_F(ReportTest, ChromiumRendersThePageWithoutConsoleErrors) {
   EXPECT_EQ(d.exit_code, 0);
   EXPECT_EQ(d.console, "");
   EXPECT_GT(check_against_report(d.dom, report(), "Chromium's DOM"), 200);
+  // The first section a reader meets is the summary, and it opens with the IMO verdict.
+  const std::size_t h2 = d.dom.find("<h2");
+  ASSERT_NE(h2, std::string::npos);
+  const std::string heading = "<h2 id=\"summary\">Summary</h2>";
+  EXPECT_EQ(d.dom.compare(h2, heading.size(), heading), 0) << d.dom.substr(h2, 60);
+  const std::size_t verdict = d.dom.find("data-key=\"/summary/imo/overall\"");
+  EXPECT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, d.dom.find("<h2", h2 + 1));
+}
+
+// The PDF beside the page: printed by headless Chromium, A4, readable by poppler.
+TEST_F(ReportTest, PdfIsWrittenAndRendersToAPicture) {
+  if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is absent (Debian package chromium; scripts/install-deps.sh)";
+  ASSERT_EQ(run_.exit_code, 0) << run_.err;
+  const std::string pdf = read_text(out() / "report.pdf");
+  ASSERT_GT(pdf.size(), 50000u);
+  EXPECT_EQ(pdf.compare(0, 5, "%PDF-"), 0);
+  const Proc info = shell("pdfinfo " + quoted((out() / "report.pdf").string()), dir_ / "pdfinfo.err");
+  ASSERT_EQ(info.exit_code, 0) << "pdfinfo (Debian package poppler-utils) failed: " << info.err;
+  const std::smatch m = [&] {
+    std::smatch x;
+    std::regex_search(info.out, x, std::regex("Pages:\\s+(\\d+)"));
+    return x;
+  }();
+  ASSERT_EQ(m.size(), 2u) << info.out;
+  EXPECT_GE(std::stoi(m[1].str()), 4) << info.out;
+  // A4 is 595 x 842 pt.
+  EXPECT_NE(info.out.find("pts (A4)"), std::string::npos) << info.out;
+  const fs::path png = dir_ / "page1";
+  const Proc r = shell("pdftoppm -r 50 -f 1 -l 1 -singlefile -png " + quoted((out() / "report.pdf").string()) + " " + quoted(png.string()),
+                       dir_ / "pdftoppm.err");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page1 = read_text(dir_ / "page1.png");
+  EXPECT_EQ(page1.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  EXPECT_GT(page1.size(), 10000u) << "the first page looks empty";
 }
 
 // The page checks can fail: a wrong number, a missing pointer and a number without data-key

@@ -103,13 +103,18 @@ ReportCampaign load_report_campaign(const std::string& path) {
   std::set<std::string> ids;
   if (auto list = top.optional("captive")) {
     for (const JsonValue& v : list->array("an array of captive data sets")) {
-      const JsonObject o = v.object({"name", "file", "max_rudder_deg", "propeller_rps"});
+      const JsonObject o = v.object({"name", "file", "max_rudder_deg", "propeller_rps", "uncertainty_floor"});
       ReportCaptiveSet s;
       s.pointer = v.pointer();
       s.name = o["name"].non_empty_string("a name for the captive data set");
       s.file = input_file(o["file"], base, c.input_files);
       if (auto x = o.optional("max_rudder_deg")) s.max_rudder_deg = x->in_range(0.0, 89.999, "a rudder limit in deg, in (0, 90)");
       if (auto x = o.optional("propeller_rps")) s.propeller_rps = x->non_negative("a propeller rate in 1/s, >= 0");
+      if (auto f = o.optional("uncertainty_floor")) {
+        const JsonObject fo = f->object({"surge_kN", "sway_kN", "yaw_kNm", "roll_kNm"});
+        for (const char* k : {"surge_kN", "sway_kN", "yaw_kNm", "roll_kNm"})
+          if (auto x = fo.optional(k)) s.uncertainty_floor[k] = x->positive("a positive uncertainty floor in the data file's unit");
+      }
       c.captive.push_back(s);
     }
   }
@@ -198,9 +203,10 @@ ReportCampaign load_report_campaign(const std::string& path) {
   }
 
   if (auto v = top.optional("imo")) {
-    const JsonObject o = v->object({"speed_kn", "speed_m_s", "rudder_deg", "turn_duration_s", "zigzag_duration_s"});
+    const JsonObject o = v->object({"speed_kn", "speed_m_s", "speed_basis", "rudder_deg", "turn_duration_s", "zigzag_duration_s"});
     c.imo.enabled = true;
     c.imo.speed_m_s = speed_of(o);
+    if (auto x = o.optional("speed_basis")) c.imo.speed_basis = x->non_empty_string("a text saying where the IMO speed comes from");
     if (auto x = o.optional("rudder_deg")) c.imo.rudder_deg = x->in_range(0.0, 89.999, "the turning rudder angle in deg, in (0, 90) (MSC.137(76): 35)");
     if (auto x = o.optional("turn_duration_s")) c.imo.turn_duration_s = x->in_range(0.0, 7200.0, "a duration in s, in (0, 7200]");
     if (auto x = o.optional("zigzag_duration_s")) c.imo.zigzag_duration_s = x->in_range(0.0, 7200.0, "a duration in s, in (0, 7200]");

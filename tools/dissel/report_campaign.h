@@ -25,6 +25,10 @@ struct ReportSettings {
 struct ReportCaptiveSet {
   std::string name, file;  // file: absolute path
   std::optional<double> max_rudder_deg, propeller_rps;
+  // The uncertainty floor of each component (the data file's unit), below which a measured
+  // value is too close to zero for E% to mean anything; default 2 % of the component's
+  // largest |measured| in the set (the convention of calibration/5514.json).
+  std::map<std::string, double> uncertainty_floor;
   std::string pointer;  // of the set in the campaign, for messages
 };
 
@@ -43,6 +47,10 @@ struct ReportManoeuvre {
 struct ReportImo {
   bool enabled = false;
   double speed_m_s = 0, rudder_deg = 35, turn_duration_s = 600, zigzag_duration_s = 400;
+  // Where the approach speed comes from, said beside the verdict: MSC.137(76) applies at
+  // the service speed (at least 90 % of the speed at 85 % of the maximum engine output).
+  std::string speed_basis =
+      "the campaign's imo speed; the standards apply at the service speed, which this campaign does not verify";
 };
 
 struct ReportInverse {

@@ -177,6 +177,30 @@ void require_tools() {
     throw std::runtime_error("sha256sum not found: dissel report checksums its inputs with GNU coreutils' sha256sum");
 }
 
+// The PDF of the page, printed by headless Chromium (Debian's chromium), A4 as the page's
+// print style sets it. Empty when Chromium is not installed (the report then says so).
+std::string find_chromium() {
+  for (const char* name : {"chromium", "chromium-browser"}) {
+    const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return name;
+  }
+  return "";
+}
+
+void print_pdf(const std::string& chromium, const fs::path& html, const fs::path& pdf, const fs::path& work) {
+  const fs::path profile = work / ".chromium-profile", log = work / ".chromium.log";
+  const std::string cmd = "timeout 180 " + chromium + " --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
+                          shell_quote(profile.string()) + " --no-pdf-header-footer --print-to-pdf=" + shell_quote(pdf.string()) +
+                          " " + shell_quote("file://" + html.string()) + " >" + shell_quote(log.string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::error_code ec;
+  fs::remove_all(profile, ec);
+  fs::remove(log, ec);
+  if (status != 0 || !fs::exists(pdf) || fs::file_size(pdf) == 0)
+    throw std::runtime_error("chromium could not print " + html.filename().string() + " to PDF (exit status " +
+                             std::to_string(status) + ")");
+}
+
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -298,41 +322,119 @@ struct CaptiveData {
   std::vector<CaptiveCase> cases;
 };
 
-Json run_captive(const CaptiveData& d, const SimulationModel& model, const fs::path& staging, const std::string& plot_rel) {
+// How far the prediction is from a measurement, in terms that stay meaningful near zero: the
+// error normalised by the component's range over the data set's runs (in percent), beside
+// E% = (D - S)/D, which is given only where |D| is at least kErrorPctFloorFactor times the
+// component's uncertainty floor. A component the data cannot compare with the model (the
+// surge, when the tests' propeller rate is not given) has neither, and says why.
+constexpr double kErrorPctFloorFactor = 5.0;
+
+Json run_captive(const CaptiveData& d, const SimulationModel& model, const fs::path& staging, std::size_t index) {
+  const std::string tag = std::to_string(index);
+  struct Component {
+    bool comparable = true;
+    std::string reason;
+    double floor = 0, floor_max = 0, lo = 0, hi = 0;
+    bool any = false;
+    std::string floor_source;
+  };
+  std::array<Component, 4> comp;
+  for (std::size_t k = 0; k < 4; ++k) {
+    for (const CaptiveCase& c : d.cases)
+      if (c.measured[k]) {
+        const double v = *c.measured[k];
+        comp[k].lo = comp[k].any ? std::min(comp[k].lo, v) : v;
+        comp[k].hi = comp[k].any ? std::max(comp[k].hi, v) : v;
+        comp[k].floor_max = std::max(comp[k].floor_max, std::abs(v));
+        comp[k].any = true;
+      }
+    const auto f = d.set.uncertainty_floor.find(kCaptiveComponents[k].column);
+    if (f != d.set.uncertainty_floor.end()) {
+      comp[k].floor = f->second;
+      comp[k].floor_source = "the campaign's uncertainty_floor";
+    } else {
+      comp[k].floor = 0.02 * comp[k].floor_max;
+      comp[k].floor_source = "2 % of the component's largest measured magnitude in the data set";
+    }
+  }
+  if (!d.set.propeller_rps) {
+    comp[0].comparable = false;
+    comp[0].reason = "not compared: the data do not give the tests' propeller rate, and the prediction runs the propellers at "
+                     "the self-propulsion rate of each speed, so the surge force is not the same quantity";
+  }
   Json runs = Json::array();
   std::vector<CaptivePlotPoint> points;
-  std::array<double, 4> sum{};
-  std::array<int, 4> count{};
+  std::array<double, 4> sum{}, sum_range{};
+  std::array<int, 4> count{}, count_range{};
   for (const CaptiveCase& c : d.cases) {
     const CaptiveForces f =
         captive_forces(model, model.parameters, captive_condition_from_file(c.beta_deg, c.delta_deg, c.heel_deg, c.speed_kn, d.set.propeller_rps, c.yaw_rate_deg_s));
     const std::array<double, 4> s = captive_components_to_file(f.hydrodynamic);
     Json r = {{"run", c.run}, {"beta_deg", c.beta_deg}, {"delta_deg", c.delta_deg}, {"heel_deg", c.heel_deg},
               {"speed_kn", c.speed_kn}, {"yaw_rate_deg_s", c.yaw_rate_deg_s}, {"propeller_rps", finite(f.propeller_rps)}};
-    CaptivePlotPoint pp{c.run, c.beta_deg, s, c.measured};
+    points.push_back({c.run, c.beta_deg, c.delta_deg, c.speed_kn, s, c.measured});
     for (std::size_t k = 0; k < 4; ++k) {
       if (!std::isfinite(s[k])) throw std::runtime_error("non-finite captive force for run " + c.run);
-      const auto e = captive_error_pct(c.measured[k], s[k]);
-      r[kCaptiveComponents[k].column] = {{"measured", opt(c.measured[k])}, {"predicted", s[k]}, {"error_pct", opt(e)}};
-      if (e) {
-        sum[k] += *e * *e;
-        ++count[k];
+      Json cell = {{"measured", opt(c.measured[k])}, {"predicted", s[k]}, {"error_pct", nullptr}, {"error_range_pct", nullptr}};
+      if (!c.measured[k]) {
+        cell["error_note"] = "no measurement";
+      } else if (!comp[k].comparable) {
+        cell["error_note"] = comp[k].reason;
+      } else {
+        const double dv = *c.measured[k];
+        if (comp[k].hi > comp[k].lo) {
+          const double e = (dv - s[k]) / (comp[k].hi - comp[k].lo) * 100.0;
+          cell["error_range_pct"] = e;
+          sum_range[k] += e * e;
+          ++count_range[k];
+        }
+        if (std::abs(dv) >= kErrorPctFloorFactor * comp[k].floor) {
+          const double e = *captive_error_pct(c.measured[k], s[k]);
+          cell["error_pct"] = e;
+          sum[k] += e * e;
+          ++count[k];
+        } else {
+          cell["error_note"] = "no E%: |measured| " + deg_text(std::abs(dv)) + " is below " + deg_text(kErrorPctFloorFactor) +
+                               " times the uncertainty floor (" + deg_text(comp[k].floor) + ")";
+        }
       }
+      r[kCaptiveComponents[k].column] = cell;
     }
     runs.push_back(r);
-    points.push_back(pp);
   }
-  Json rms;
-  for (std::size_t k = 0; k < 4; ++k)
-    rms[kCaptiveComponents[k].column] = count[k] ? Json(std::sqrt(sum[k] / count[k])) : Json(nullptr);
-  plot_captive(d.set.name, points, staging / plot_rel);
+  Json rms, rms_range, components;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::string key = kCaptiveComponents[k].column;
+    rms[key] = count[k] ? Json(std::sqrt(sum[k] / count[k])) : Json(nullptr);
+    rms_range[key] = count_range[k] ? Json(std::sqrt(sum_range[k] / count_range[k])) : Json(nullptr);
+    components[key] = {{"comparable", comp[k].comparable},
+                       {"reason", comp[k].reason},
+                       {"uncertainty_floor", comp[k].floor},
+                       {"uncertainty_floor_source", comp[k].floor_source},
+                       {"measured_range", comp[k].any ? Json(comp[k].hi - comp[k].lo) : Json(nullptr)},
+                       {"error_pct_runs", count[k]}};
+  }
+  CaptivePlotScale scale;
+  scale.density_kg_m3 = model.ship.water.density_kg_m3;
+  scale.length_m = model.ship.particulars.length_pp_m;
+  scale.draft_m = model.ship.particulars.draft_m;
+  for (std::size_t k = 0; k < 4; ++k) scale.comparable[k] = comp[k].comparable;
+  const std::string parity = "plots/captive-parity-" + tag + ".png", drift = "plots/captive-drift-" + tag + ".png",
+                    rudder = "plots/captive-rudder-" + tag + ".png";
+  plot_captive_parity(d.set.name, points, scale, staging / parity);
+  Json plots = {{"parity", parity}};
+  plots["drift"] = plot_captive_sweep(d.set.name, points, scale, false, staging / drift) ? Json(drift) : Json(nullptr);
+  plots["rudder"] = plot_captive_sweep(d.set.name, points, scale, true, staging / rudder) ? Json(rudder) : Json(nullptr);
   return {{"name", d.set.name},
           {"file", d.set.file},
           {"propeller", d.set.propeller_rps ? "propellers at " + deg_text(*d.set.propeller_rps) + " rps in every run"
                                             : std::string("propellers at the self-propulsion rate of each speed")},
           {"runs", runs},
+          {"components", components},
+          {"error_pct_floor_factor", kErrorPctFloorFactor},
           {"rms_error_pct", rms},
-          {"plot", plot_rel}};
+          {"rms_error_range_pct", rms_range},
+          {"plots", plots}};
 }
 
 // ---- free-running manoeuvres
@@ -343,28 +445,34 @@ struct ManoeuvreOutcome {
   std::optional<double> initial_turning_distance_m;
 };
 
-ManoeuvrePlotData plot_data(const SimulationModel& model, const ManoeuvreRun& run) {
-  (void)model;
+// The samples of a run for its figure, up to where it diverged if it did.
+ManoeuvrePlotData plot_data(const ManoeuvreRun& run) {
   ManoeuvrePlotData d;
   d.execute_time_s = run.execute_time_s;
-  bool exe = false;
   for (const auto& rec : run.result.records) {
     const auto& x = rec.state;
     if (!x.allFinite() || !std::isfinite(rec.rudder_order_rad)) break;  // a diverged run: plot up to there
-    d.time_s.push_back(rec.time_s);
-    d.x_m.push_back(x(kX));
-    d.y_m.push_back(x(kY));
-    d.heading_deg.push_back(x(kYaw) / kDeg);
-    d.rudder_deg.push_back(x(kRudder) / kDeg);
+    TrackSample t;
+    t.time_s = rec.time_s;
+    t.x_m = x(kX);
+    t.y_m = x(kY);
+    t.heading_rad = x(kYaw);
+    t.drift_rad = std::atan2(x(kV), x(kU));
+    t.roll_rad = x(kRoll);
+    t.u_m_s = x(kU);
+    t.v_m_s = x(kV);
+    t.yaw_rate_rad_s = x(kR);
+    t.rudder_rad = x(kRudder);
+    d.track.push_back(t);
     d.order_deg.push_back(rec.rudder_order_rad / kDeg);
-    d.roll_deg.push_back(x(kRoll) / kDeg);
-    if (!exe && rec.time_s >= run.execute_time_s - 1e-9) {
-      d.execute_x_m = x(kX);
-      d.execute_y_m = x(kY);
-      exe = true;
-    }
   }
   return d;
+}
+
+// Plot files are named by kind: turning-*.png, zigzag-*.png (the case id, prefixed with the
+// kind unless it starts with it).
+std::string plot_file(const std::string& kind, const std::string& id) {
+  return "plots/" + (id.rfind(kind + "-", 0) == 0 ? id : kind + "-" + id) + ".png";
 }
 
 ManoeuvreOutcome run_manoeuvre(const ReportManoeuvre& m, const SimulationModel& model, const ReportSettings& st,
@@ -397,7 +505,7 @@ ManoeuvreOutcome run_manoeuvre(const ReportManoeuvre& m, const SimulationModel& 
             {"warnings", Json::array()}};
   if (!turning) j["check_deg"] = m.check_deg;
   Json measures = Json::object();
-  const std::string plot_rel = "plots/" + m.id + ".png";
+  const std::string plot_rel = plot_file(turning ? "turning" : "zigzag", m.id);
   if (run.result.records.size() >= 2) {
     const std::vector<TrackSample> track = track_samples(run.result);
     double max_heel = 0, max_dpsi = 0;
@@ -436,9 +544,13 @@ ManoeuvreOutcome run_manoeuvre(const ReportManoeuvre& m, const SimulationModel& 
                        {"initial_turning_distance_m", opt(out.initial_turning_distance_m)}});
       j["warnings"] = z.warnings;
     }
-    const ManoeuvrePlotData pd = plot_data(model, run);
-    if (pd.time_s.size() >= 2) {
-      plot_manoeuvre(m.label + (run.result.completed ? "" : " (diverged)"), pd, staging / plot_rel);
+    const ManoeuvrePlotData pd = plot_data(run);
+    if (pd.track.size() >= 2 && pd.track.back().time_s > run.execute_time_s) {
+      const std::string title = m.label + (run.result.completed ? "" : " (diverged)");
+      if (turning)
+        plot_turning(title, pd, out.turning ? &*out.turning : nullptr, lpp, m.group == "imo", staging / plot_rel);
+      else
+        plot_zigzag(title, pd, out.zigzag ? &*out.zigzag : nullptr, m.check_deg, staging / plot_rel);
       j["plot"] = plot_rel;
     } else {
       j["plot"] = nullptr;
@@ -660,7 +772,7 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   pd.track_y_m = in.track.y_m;
   pd.sim_x_m = r.sim_x_m;
   pd.sim_y_m = r.sim_y_m;
-  const std::string plot_rel = "plots/" + c.id + ".png";
+  const std::string plot_rel = plot_file("inverse", c.id);
   plot_inverse(c.name, pd, staging / plot_rel);
   j["plot"] = plot_rel;
   return j;
@@ -676,6 +788,149 @@ std::vector<std::string> calibration_data_files(const std::string& path) {
     if (d.is_object() && d.contains("file") && d["file"].is_string())
       files.push_back(fs::absolute(base / d["file"].get<std::string>()).lexically_normal().string());
   return files;
+}
+
+// ---- the summary: what a client reads first (issue 17). Every number in it is copied from
+// the section it summarises, whose pointer is given beside it ("from"), so the two agree.
+Json summary_json(const ReportCampaign& c, const Json& ship, const Json& captive, const Json& manoeuvres, const Json& imo,
+                  const Json& inverse, const Json& calibration, const Json& warnings) {
+  Json sum;
+  const Json& part = ship.at("particulars");
+  sum["ship"] = {{"name", ship.at("name")}, {"origin", ship.at("origin")}, {"hull_model", ship.at("hull_model")},
+                 {"rudder_model", ship.at("rudder_model")}, {"length_pp_m", part.at("length_pp_m")},
+                 {"draft_m", part.at("draft_m")}, {"displacement_t", part.at("displacement_t")}};
+  if (imo.is_null()) {
+    sum["imo"] = nullptr;
+  } else {
+    Json rows = Json::array();
+    for (std::size_t i = 0; i < imo.at("criteria").size(); ++i) {
+      const Json& r = imo.at("criteria")[i];
+      Json row = {{"name", r.at("name")}, {"value", r.at("value")}, {"limit", r.at("limit")}, {"unit", r.at("unit")},
+                  {"result", r.at("result")}, {"reason", r.at("reason")}, {"from", "/imo/criteria/" + std::to_string(i)},
+                  {"margin", nullptr}, {"margin_pct", nullptr}};
+      // Every MSC.137(76) criterion is an upper limit: the margin is what is left below it.
+      if (r.at("value").is_number() && r.at("limit").is_number()) {
+        const double v = r.at("value").get<double>(), l = r.at("limit").get<double>();
+        row["margin"] = l - v;
+        row["margin_pct"] = (l - v) / l * 100.0;
+      }
+      rows.push_back(row);
+    }
+    sum["imo"] = {{"overall", imo.at("overall")}, {"speed_kn", imo.at("speed_kn")}, {"rudder_deg", imo.at("rudder_deg")},
+                  {"speed_basis", c.imo.speed_basis}, {"criteria", rows},
+                  {"margin_rule", "margin = limit - value (every criterion is an upper limit); in percent of the limit"}};
+  }
+  Json lines = Json::array();
+  auto line = [&](const std::string& data_set, const std::string& quantity, const std::string& metric, const Json& value,
+                  const std::string& unit, const std::string& from, const std::string& note) {
+    lines.push_back({{"data_set", data_set}, {"quantity", quantity}, {"metric", metric}, {"value", value}, {"unit", unit},
+                     {"from", from}, {"note", note}});
+  };
+  for (std::size_t i = 0; i < captive.size(); ++i) {
+    const Json& set = captive[i];
+    const std::string b = "/captive/" + std::to_string(i);
+    for (const auto& k : kCaptiveComponents) {
+      const Json& comp = set.at("components").at(k.column);
+      if (!comp.at("measured_range").is_number()) continue;
+      if (!comp.at("comparable").get<bool>()) {
+        line(set.at("name"), k.column, "not compared", nullptr, "", b + "/components/" + k.column, comp.at("reason"));
+        continue;
+      }
+      line(set.at("name"), k.column, "RMS of (D - S) / (range of D)", set.at("rms_error_range_pct").at(k.column),
+           "% of the measured range", b + "/rms_error_range_pct/" + k.column,
+           std::to_string(set.at("runs").size()) + " runs; E% is given on the " + std::to_string(comp.at("error_pct_runs").get<int>()) +
+               " whose |D| is at least " + deg_text(set.at("error_pct_floor_factor").get<double>()) + " times the uncertainty floor");
+    }
+  }
+  std::map<std::string, int> predicted_only;
+  for (std::size_t i = 0; i < manoeuvres.size(); ++i) {
+    const Json& m = manoeuvres[i];
+    const Json& cmp = m.at("comparison");
+    if (cmp.empty()) {
+      if (m.at("group") != "imo") ++predicted_only[m.at("kind").get<std::string>()];
+      continue;
+    }
+    for (auto it = cmp.begin(); it != cmp.end(); ++it)
+      line(m.at("label"), it.key(), "E% = (D - S)/D", it.value().at("error_pct"), "%",
+           "/manoeuvres/" + std::to_string(i) + "/comparison/" + json_pointer_token(it.key()) + "/error_pct", "");
+  }
+  for (const auto& [kind, n] : predicted_only)
+    line(kind == "turning" ? "turning circles" : "zigzags", "measures", "predictions only", nullptr, "", "/manoeuvres",
+         std::to_string(n) + " cases with no measurement in the campaign: the measures are predictions, not comparisons");
+  for (std::size_t i = 0; i < inverse.size(); ++i) {
+    const Json& v = inverse[i];
+    const std::string b = "/inverse/" + std::to_string(i);
+    if (v.contains("reference_rms_error_deg"))
+      line(v.at("name"), "rudder", "RMS error against the reference rudder", v.at("reference_rms_error_deg"), "deg",
+           b + "/reference_rms_error_deg", "status " + v.at("status").get<std::string>());
+    line(v.at("name"), "track", "RMS error of the re-simulated track", v.value("rms_track_error_m", Json(nullptr)), "m",
+         b + "/rms_track_error_m", "status " + v.at("status").get<std::string>());
+  }
+  if (!calibration.is_null() && calibration.contains("statistics"))
+    line("calibration " + calibration.value("name", std::string()), "all measurements", "reduced chi-squared",
+         calibration.at("statistics").value("reduced_chi2", Json(nullptr)), "", "/calibration/statistics/reduced_chi2",
+         "status " + calibration.value("status", std::string()));
+  sum["agreement"] = lines;
+  Json constants = Json::array();
+  if (!calibration.is_null() && calibration.contains("constants")) {
+    const Json& k = calibration.at("constants");
+    for (std::size_t i = 0; i < k.size(); ++i) {
+      const Json& x = k[i];
+      const bool calibrated = x.contains("calibrated_value");
+      std::string det;
+      if (x.value("no_effect", false)) det = "not determined: no effect on these data (kept at its start)";
+      else if (!x.value("identifiable", true)) det = "not determined: not identifiable from these data";
+      else if (!x.at("ci95_low").is_number() || !x.at("ci95_high").is_number()) det = "not determined: no interval";
+      else if (x.value("at_bound", false)) det = "at a bound of its search range";
+      else if (x.at("ci95_high").get<double>() - x.at("ci95_low").get<double>() > x.at("upper").get<double>() - x.at("lower").get<double>())
+        det = "weakly determined: its interval is wider than the search range";
+      else det = "fitted";
+      const std::string b = "/calibration/constants/" + std::to_string(i);
+      constants.push_back({{"name", x.at("name")}, {"value", calibrated ? x.at("calibrated_value") : x.at("value")},
+                           {"ci95_low", x.at("ci95_low")}, {"ci95_high", x.at("ci95_high")}, {"determination", det},
+                           {"from", b + (calibrated ? "/calibrated_value" : "/value")}});
+    }
+  }
+  sum["constants"] = constants;
+  sum["interval_basis"] = !calibration.is_null() && calibration.contains("statistics")
+                              ? calibration.at("statistics").value("interval_basis", Json(nullptr))
+                              : Json(nullptr);
+  Json all = warnings;
+  for (const Json& m : manoeuvres)
+    for (const Json& w : m.at("warnings")) all.push_back(m.at("label").get<std::string>() + ": " + w.get<std::string>());
+  for (const Json& v : inverse)
+    for (const Json& w : v.at("warnings")) all.push_back(v.at("name").get<std::string>() + ": " + w.get<std::string>());
+  sum["warnings"] = all;
+  return sum;
+}
+
+// Absolute paths in the report's text made relative to the working directory, so that a
+// report handed on names its files as the command line did and not by this machine's folders
+// (the working directory itself is recorded under /reproducibility).
+void relativise_paths(Json& j, const std::vector<std::pair<std::string, std::string>>& map) {
+  if (j.is_string()) {
+    std::string v = j.get<std::string>();
+    bool changed = false;
+    for (const auto& [from, to] : map)
+      for (std::size_t at = v.find(from); at != std::string::npos; at = v.find(from, at + to.size())) {
+        v.replace(at, from.size(), to);
+        changed = true;
+      }
+    if (changed) j = v;
+  } else if (j.is_structured()) {
+    for (auto& e : j) relativise_paths(e, map);
+  }
+}
+
+// Each input's absolute path with its form relative to `cwd` (longest first), then `cwd/`
+// itself; empty without a working directory.
+std::vector<std::pair<std::string, std::string>> relative_path_map(const std::vector<std::string>& inputs, const std::string& cwd) {
+  std::vector<std::pair<std::string, std::string>> rel;
+  if (cwd.empty()) return rel;
+  for (const auto& f : inputs) rel.emplace_back(f, fs::path(f).lexically_relative(cwd).generic_string());
+  std::sort(rel.begin(), rel.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  rel.emplace_back(cwd + "/", "");
+  return rel;
 }
 
 struct ReportOptions {
@@ -749,6 +1004,9 @@ int run_report(const ReportOptions& o) {
   Staging staging(o.out_dir);  // after the input checks: a bad campaign leaves no folder
   Progress progress(total);
   Json warnings = Json::array();
+  const std::string chromium = find_chromium();
+  if (chromium.empty())
+    warnings.push_back("No report.pdf: headless Chromium prints it, and chromium is not installed (Debian package chromium).");
 
   // 1. The ship: calibrated, or as given.
   Json calibration_json = nullptr;
@@ -803,7 +1061,7 @@ int run_report(const ReportOptions& o) {
   Json captive_json = Json::array();
   for (std::size_t i = 0; i < captive.size(); ++i)
     progress.step("captive " + captive[i].set.name + " (" + std::to_string(captive[i].cases.size()) + " runs)", false, [&]() {
-      captive_json.push_back(run_captive(captive[i], model, staging.dir(), "plots/captive-" + std::to_string(i) + ".png"));
+      captive_json.push_back(run_captive(captive[i], model, staging.dir(), i));
     });
 
   std::vector<ManoeuvreOutcome> outcomes;
@@ -848,17 +1106,25 @@ int run_report(const ReportOptions& o) {
       const std::string shown = rel.empty() ? f : rel.generic_string();
       files.push_back({{"path", shown}, {"bytes", fs::file_size(f)}, {"sha256", sha256_of(f)}});
     }
+    const auto rel = relative_path_map(inputs, cwd);
+    Json summary = summary_json(c, ship_section, captive_json, manoeuvres_json, imo, inverse_json, calibration_json, warnings);
+    Json body = {{"warnings", warnings}, {"ship", ship_section}, {"captive", captive_json}, {"manoeuvres", manoeuvres_json},
+                 {"imo", imo}, {"inverse", inverse_json}, {"calibration", calibration_json}, {"summary", summary}};
+    relativise_paths(body, rel);
+    Json campaign_file = c.source;
+    relativise_paths(campaign_file, rel);
     report = {{"format", "dissel report 1"},
               {"title", c.name},
-              {"campaign_file", c.source},
+              {"campaign_file", campaign_file},
               {"notes", c.notes},
-              {"warnings", warnings},
-              {"ship", ship_section},
-              {"captive", captive_json},
-              {"manoeuvres", manoeuvres_json},
-              {"imo", imo},
-              {"inverse", inverse_json},
-              {"calibration", calibration_json},
+              {"warnings", body["warnings"]},
+              {"summary", body["summary"]},
+              {"ship", body["ship"]},
+              {"captive", body["captive"]},
+              {"manoeuvres", body["manoeuvres"]},
+              {"imo", body["imo"]},
+              {"inverse", body["inverse"]},
+              {"calibration", body["calibration"]},
               {"reproducibility",
                {{"toolkit", "dissel"},
                 {"version", DISSEL_VERSION},
@@ -872,6 +1138,12 @@ int run_report(const ReportOptions& o) {
                 {"inputs", files}}}};
   });
   Json steps = progress.steps();
+  {
+    // The step labels name the campaign's files as the rest of the report does.
+    std::error_code ec;
+    const std::string cwd = fs::current_path(ec).string();
+    if (!ec) relativise_paths(steps, relative_path_map(inputs, cwd));
+  }
   report["reproducibility"]["steps"] = steps;
   report["reproducibility"]["run_time_s"] = std::round(std::chrono::duration<double>(Clock::now() - t_start).count() * 100.0) / 100.0;
   std::map<std::string, std::string> images;
@@ -880,9 +1152,11 @@ int run_report(const ReportOptions& o) {
       images["plots/" + e.path().filename().string()] = read_file(e.path().string());
   write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
   write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
+  if (!chromium.empty()) print_pdf(chromium, staging.dir() / "report.html", staging.dir() / "report.pdf", staging.dir());
   staging.commit();
   const std::string where = (staging.out() / "report.html").string();
-  std::cout << "Report of " << c.name << ": " << where << " (and report.json, plots/)\n";
+  std::cout << "Report of " << c.name << ": " << where << " (and report.json" << (chromium.empty() ? "" : ", report.pdf")
+            << ", plots/)\n";
   for (const auto& w : warnings) std::cout << "  warning: " << w.get<std::string>() << "\n";
   return 0;
 }

@@ -38,6 +38,11 @@ td.t,th.t{text-align:left}tr:nth-child(even) td{background:#fafafa}
 .warn{background:#fff4d6;border-left:4px solid #e0a800;padding:.4em .8em;margin:.5em 0}
 figure{margin:1em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.85em;color:#555}
 code{background:#f3f3f3;padding:0 .2em;word-break:break-all}nav a{margin-right:1em}
+tr.na td{color:#888}td.na{background:#f2f2f2 !important}
+@page{size:A4;margin:12mm 10mm}
+@media print{body{max-width:none;padding:0;font-size:9pt}nav{display:none}h2{break-before:page}h2#summary{break-before:avoid}
+table{font-size:7.5pt;max-width:100%}th,td{padding:.15em .3em;overflow-wrap:anywhere}tr,figure,.warn{break-inside:avoid}
+figure img{max-height:24cm}}
 )";
 
 class Page {
@@ -100,6 +105,54 @@ void kv_table(std::ostringstream& h, const Page& p, const std::string& ptr,
   h << "</table>\n";
 }
 
+void summary_section(std::ostringstream& h, const Page& p) {
+  h << "<h2 id=\"summary\">Summary</h2>\n<p>" << p.str("/summary/ship/name") << ": L = " << p.num("/summary/ship/length_pp_m")
+    << " m, draft " << p.num("/summary/ship/draft_m") << " m, displacement " << p.num("/summary/ship/displacement_t")
+    << " t; hull force model " << p.str("/summary/ship/hull_model") << ", rudder model " << p.str("/summary/ship/rudder_model")
+    << "; the ship " << p.str("/summary/ship/origin") << ".</p>\n";
+  if (p.at("/summary/imo").is_null()) {
+    h << "<p class=\"na\">No IMO check in this campaign.</p>\n";
+  } else {
+    h << "<h3>IMO manoeuvring standards (MSC.137(76)): " << p.pass("/summary/imo/overall") << "</h3>\n<p>At "
+      << p.num("/summary/imo/speed_kn") << " kn (" << p.str("/summary/imo/speed_basis") << ") with "
+      << p.num("/summary/imo/rudder_deg") << " deg of rudder for the turns. " << p.str("/summary/imo/margin_rule")
+      << ".</p>\n<table><tr><th class=\"t\">criterion</th><th>value</th><th>limit</th><th class=\"t\">unit</th><th>margin</th>"
+         "<th>margin (% of the limit)</th><th class=\"t\">result</th></tr>\n";
+    for (std::size_t i = 0; i < p.at("/summary/imo/criteria").size(); ++i) {
+      const std::string b = "/summary/imo/criteria/" + std::to_string(i);
+      h << "<tr><td class=\"t\">" << p.str(b + "/name") << "</td><td>" << p.num(b + "/value") << "</td><td>" << p.num(b + "/limit")
+        << "</td><td class=\"t\">" << p.str(b + "/unit") << "</td><td>" << p.num(b + "/margin") << "</td><td>"
+        << p.num(b + "/margin_pct") << "</td><td class=\"t\">" << p.pass(b + "/result") << " " << p.str(b + "/reason") << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "<h3>Agreement with measurement</h3>\n<table><tr><th class=\"t\">data set</th><th class=\"t\">quantity</th>"
+       "<th class=\"t\">metric</th><th>value</th><th class=\"t\">unit</th><th class=\"t\">note</th></tr>\n";
+  for (std::size_t i = 0; i < p.at("/summary/agreement").size(); ++i) {
+    const std::string b = "/summary/agreement/" + std::to_string(i);
+    const bool na = p.at(b + "/value").is_null();
+    h << "<tr" << (na ? " class=\"na\"" : "") << "><td class=\"t\">" << p.str(b + "/data_set") << "</td><td class=\"t\">"
+      << p.str(b + "/quantity") << "</td><td class=\"t\">" << p.str(b + "/metric") << "</td><td>" << p.num(b + "/value")
+      << "</td><td class=\"t\">" << p.str(b + "/unit") << "</td><td class=\"t\">" << p.str(b + "/note") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  if (!p.at("/summary/constants").empty()) {
+    h << "<h3>Calibrated constants</h3>\n<p>Intervals at confidence " << p.num("/calibration/statistics/confidence") << " from "
+      << p.str("/summary/interval_basis")
+      << ": the constants' uncertainty given the data and the model, not the model's own error.</p>\n"
+         "<table><tr><th class=\"t\">constant</th><th>value</th><th>interval low</th><th>interval high</th><th class=\"t\">status</th></tr>\n";
+    for (std::size_t i = 0; i < p.at("/summary/constants").size(); ++i) {
+      const std::string b = "/summary/constants/" + std::to_string(i);
+      h << "<tr><td class=\"t\">" << p.str(b + "/name") << "</td><td>" << p.num(b + "/value") << "</td><td>" << p.num(b + "/ci95_low")
+        << "</td><td>" << p.num(b + "/ci95_high") << "</td><td class=\"t\">" << p.str(b + "/determination") << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "<h3>Warnings</h3>\n";
+  if (p.at("/summary/warnings").empty()) h << "<p>None.</p>\n";
+  warnings(h, p, "/summary/warnings");
+}
+
 void ship_section(std::ostringstream& h, const Page& p) {
   h << "<h2 id=\"ship\">The ship and the model</h2>\n<p>" << p.str("/ship/name") << ", ship file <code>"
     << p.str("/ship/file") << "</code> (" << p.str("/ship/origin") << "). Hull force model " << p.str("/ship/hull_model")
@@ -145,10 +198,11 @@ void ship_section(std::ostringstream& h, const Page& p) {
 }
 
 void captive_section(std::ostringstream& h, const Page& p) {
-  h << "<h2 id=\"captive\">Captive comparison</h2>\n<p>Measured D against predicted S for each run and component, "
-       "E% = (D − S)/D in percent. Signs and units of the data file (docs/captive.md): drift positive with the ship moving "
-       "to starboard, sway to port, yaw bow to port, roll = −M<sub>x</sub> (hydrodynamic only). The surge depends on a "
-       "propeller rate the data do not give.</p>\n";
+  h << "<h2 id=\"captive\">Captive comparison</h2>\n<p>Measured D against predicted S for each run and component. Signs and "
+       "units of the data file (docs/captive.md): drift positive with the ship moving to starboard, sway to port, yaw bow "
+       "to port, roll = −M<sub>x</sub> (hydrodynamic only). Two errors: (D − S)/(range of D over the runs), which stays "
+       "meaningful where D is near zero, and E% = (D − S)/D, given only where |D| is well above its uncertainty (at least "
+       "the stated multiple of the floor). A component the data cannot compare with the model is greyed, with the reason.</p>\n";
   const Json& sets = p.at("/captive");
   if (sets.empty()) h << "<p class=\"na\">The campaign names no captive data.</p>\n";
   static const char* comps[4][2] = {{"surge_kN", "X (kN)"}, {"sway_kN", "Y (kN)"}, {"yaw_kNm", "N (kN·m)"}, {"roll_kNm", "K (kN·m)"}};
@@ -156,42 +210,94 @@ void captive_section(std::ostringstream& h, const Page& p) {
     const std::string b = "/captive/" + std::to_string(s);
     h << "<h3>" << p.str(b + "/name") << "</h3>\n<p>File <code>" << p.str(b + "/file") << "</code>; " << p.str(b + "/propeller")
       << ".</p>\n<table><tr><th class=\"t\">run</th><th>β (deg)</th><th>δ (deg)</th><th>heel (deg)</th><th>V (kn)</th><th>n (rev/s)</th>";
-    for (const auto& c : comps) h << "<th>" << c[1] << " D</th><th>S</th><th>E%</th>";
+    for (const auto& c : comps) h << "<th>" << c[1] << " D</th><th>S</th>";
     h << "</tr>\n";
     for (std::size_t i = 0; i < p.at(b + "/runs").size(); ++i) {
       const std::string rb = b + "/runs/" + std::to_string(i);
       h << "<tr><td class=\"t\">" << p.str(rb + "/run") << "</td><td>" << p.num(rb + "/beta_deg") << "</td><td>"
         << p.num(rb + "/delta_deg") << "</td><td>" << p.num(rb + "/heel_deg") << "</td><td>" << p.num(rb + "/speed_kn")
         << "</td><td>" << p.num(rb + "/propeller_rps") << "</td>";
+      for (const auto& c : comps) h << "<td>" << p.num(rb + "/" + c[0] + "/measured") << "</td><td>" << p.num(rb + "/" + c[0] + "/predicted") << "</td>";
+      h << "</tr>\n";
+    }
+    h << "</table>\n<table><tr><th class=\"t\">run</th>";
+    for (const auto& c : comps) h << "<th>" << c[1] << ": (D − S)/range, %</th><th>E%</th>";
+    h << "</tr>\n";
+    for (std::size_t i = 0; i < p.at(b + "/runs").size(); ++i) {
+      const std::string rb = b + "/runs/" + std::to_string(i);
+      h << "<tr><td class=\"t\">" << p.str(rb + "/run") << "</td>";
       for (const auto& c : comps) {
         const std::string cb = rb + "/" + c[0];
-        h << "<td>" << p.num(cb + "/measured") << "</td><td>" << p.num(cb + "/predicted") << "</td><td>" << p.num(cb + "/error_pct") << "</td>";
+        if (!p.at(b + "/components/" + c[0] + "/comparable").get<bool>()) {
+          h << "<td class=\"na\" colspan=\"2\">not compared</td>";
+          continue;
+        }
+        h << "<td>" << p.num(cb + "/error_range_pct") << "</td>";
+        if (p.at(cb + "/error_pct").is_null() && p.has(cb + "/error_note"))
+          h << "<td class=\"na\" title=\"" << escape(p.at(cb + "/error_note").get<std::string>()) << "\">" << p.num(cb + "/error_pct") << "</td>";
+        else
+          h << "<td>" << p.num(cb + "/error_pct") << "</td>";
       }
       h << "</tr>\n";
     }
-    h << "<tr><th class=\"t\" colspan=\"6\">RMS of E% over the runs</th>";
-    for (const auto& c : comps) h << "<td></td><td></td><td>" << p.num(b + "/rms_error_pct/" + c[0]) << "</td>";
-    h << "</tr></table>\n" << p.figure(b + "/plot", "captive forces against drift");
+    h << "<tr><th class=\"t\">RMS</th>";
+    for (const auto& c : comps) {
+      if (!p.at(b + "/components/" + c[0] + "/comparable").get<bool>()) {
+        h << "<td class=\"na\" colspan=\"2\">not compared</td>";
+        continue;
+      }
+      h << "<td>" << p.num(b + "/rms_error_range_pct/" + c[0]) << "</td><td>" << p.num(b + "/rms_error_pct/" + c[0]) << "</td>";
+    }
+    h << "</tr></table>\n<table><tr><th class=\"t\">component</th><th>range of D</th><th>uncertainty floor</th><th class=\"t\">"
+         "floor from</th><th>runs with E%</th><th class=\"t\">note</th></tr>\n";
+    for (const auto& c : comps) {
+      const std::string cb = b + "/components/" + c[0];
+      h << "<tr><td class=\"t\">" << c[1] << "</td><td>" << p.num(cb + "/measured_range") << "</td><td>" << p.num(cb + "/uncertainty_floor")
+        << "</td><td class=\"t\">" << p.str(cb + "/uncertainty_floor_source") << "</td><td>" << p.num(cb + "/error_pct_runs")
+        << "</td><td class=\"t\">" << p.str(cb + "/reason") << "</td></tr>\n";
+    }
+    h << "</table>\n<p>E% is given where |D| ≥ " << p.num(b + "/error_pct_floor_factor")
+      << " × the uncertainty floor; a dash in grey: below it (the cell's tooltip says by how much).</p>\n";
+    h << p.figure(b + "/plots/parity", "captive: measured against predicted");
+    if (!p.at(b + "/plots/drift").is_null()) h << p.figure(b + "/plots/drift", "captive: against drift");
+    if (!p.at(b + "/plots/rudder").is_null()) h << p.figure(b + "/plots/rudder", "captive: against rudder");
   }
 }
 
+// The turning measures in two tables that fit an A4 page: the track measures, then the
+// steady values.
 const std::vector<std::pair<std::string, std::string>> kTurnCols = {
     {"advance_m", "advance (m)"}, {"advance_lpp", "advance / L"}, {"transfer_m", "transfer (m)"},
     {"tactical_diameter_m", "tactical diameter (m)"}, {"tactical_diameter_lpp", "tactical diameter / L"},
+    {"time_to_90_s", "time to 90° (s)"}, {"time_to_180_s", "time to 180° (s)"},
+    {"max_heading_change_deg", "largest heading change (deg)"}, {"max_heel_deg", "largest heel (deg)"}};
+const std::vector<std::pair<std::string, std::string>> kSteadyCols = {
     {"steady_diameter_m", "steady diameter (m)"}, {"steady_diameter_lpp", "steady diameter / L"},
-    {"steady_heel_deg", "steady heel (deg, outward +)"}, {"max_heel_deg", "largest heel (deg)"},
-    {"steady_drift_deg", "steady drift (deg)"}, {"steady_yaw_rate_deg_s", "steady yaw rate (deg/s)"},
-    {"speed_loss_ratio", "speed loss (V₀ − V)/V₀"}, {"time_to_90_s", "time to 90° (s)"}, {"time_to_180_s", "time to 180° (s)"},
-    {"max_heading_change_deg", "largest heading change (deg)"}};
+    {"steady_heel_deg", "steady heel (deg, outward +)"}, {"steady_drift_deg", "steady drift (deg)"},
+    {"steady_yaw_rate_deg_s", "steady yaw rate (deg/s)"}, {"speed_loss_ratio", "speed loss (V₀ − V)/V₀"}};
 const std::vector<std::pair<std::string, std::string>> kZigCols = {
     {"first_overshoot_deg", "first overshoot (deg)"}, {"second_overshoot_deg", "second overshoot (deg)"},
     {"initial_turning_time_s", "initial turning time (s)"}, {"time_to_second_execute_s", "time to second execute (s)"},
     {"first_cycle_period_s", "period of the first cycle (s)"}, {"initial_turning_distance_m", "initial turning distance (m)"},
     {"max_heel_deg", "largest heel (deg)"}};
 
-void manoeuvre_table(std::ostringstream& h, const Page& p, const std::string& kind) {
+void manoeuvre_table(std::ostringstream& h, const Page& p, const std::string& kind, bool steady = false) {
   const Json& all = p.at("/manoeuvres");
-  const auto& cols = kind == "turning" ? kTurnCols : kZigCols;
+  const auto& cols = kind == "turning" ? (steady ? kSteadyCols : kTurnCols) : kZigCols;
+  if (steady) {
+    h << "<table><tr><th class=\"t\">case</th>";
+    for (const auto& c : cols) h << "<th>" << escape(c.second) << "</th>";
+    h << "</tr>\n";
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i].at("kind") != kind) continue;
+      const std::string b = "/manoeuvres/" + std::to_string(i);
+      h << "<tr><td class=\"t\">" << p.str(b + "/label") << "</td>";
+      for (const auto& c : cols) h << "<td>" << (p.has(b + "/measures/" + c.first) ? p.num(b + "/measures/" + c.first) : "") << "</td>";
+      h << "</tr>\n";
+    }
+    h << "</table>\n";
+    return;
+  }
   h << "<table><tr><th class=\"t\">case</th><th>δ (deg)</th>" << (kind == "zigzag" ? "<th>ψ (deg)</th>" : "")
     << "<th>V (kn)</th><th>V (m/s)</th><th>n (rev/s)</th><th class=\"t\">status</th>";
   for (const auto& c : cols) h << "<th>" << escape(c.second) << "</th>";
@@ -230,7 +336,8 @@ void manoeuvre_details(std::ostringstream& h, const Page& p, const std::string& 
     } else {
       h << "<p class=\"na\">No measurement for this case: predicted values only.</p>\n";
     }
-    h << p.figure(b + "/plot", "track, heading, rudder and heel");
+    h << p.figure(b + "/plot", kind == "turning" ? "turning circle: track with its measures, heading, speed and heel"
+                                                 : "zigzag: heading and rudder, track and heel");
   }
 }
 
@@ -240,7 +347,8 @@ void imo_section(std::ostringstream& h, const Page& p) {
     h << "<p class=\"na\">The campaign asks for no IMO check.</p>\n";
     return;
   }
-  h << "<p>Approach speed " << p.num("/imo/speed_kn") << " kn (" << p.num("/imo/speed_m_s") << " m/s), L = "
+  h << "<p>Approach speed " << p.num("/imo/speed_kn") << " kn (" << p.num("/imo/speed_m_s") << " m/s: "
+    << p.str("/summary/imo/speed_basis") << "), L = "
     << p.num("/imo/length_pp_m") << " m, L/V = " << p.num("/imo/length_over_speed_s")
     << " s (selects the zigzag limits). Turning circles with " << p.num("/imo/rudder_deg")
     << " deg of rudder to both sides (the larger value is checked); zigzags to starboard first. Overall: "
@@ -455,21 +563,24 @@ std::string render_report_html(const Json& report, const std::map<std::string, s
     << "<p>Validation report of the campaign <code>" << p.str("/campaign_file") << "</code>, made by "
     << p.str("/reproducibility/toolkit") << " " << p.str("/reproducibility/version") << " on " << p.str("/reproducibility/started_utc")
     << ". Every number on this page is in <code>report.json</code> at the JSON pointer given by its data-key attribute.</p>\n"
-    << "<nav><a href=\"#ship\">ship and model</a><a href=\"#captive\">captive</a><a href=\"#turning\">turning circles</a>"
+    << "<nav><a href=\"#summary\">summary</a><a href=\"#ship\">ship and model</a><a href=\"#captive\">captive</a><a href=\"#turning\">turning circles</a>"
        "<a href=\"#zigzag\">zigzags</a><a href=\"#imo\">IMO check</a><a href=\"#inverse\">inverse</a>"
        "<a href=\"#calibration\">calibration</a><a href=\"#reproducibility\">reproducibility</a></nav>\n";
+  summary_section(h, p);
   const Json& notes = report.at("notes");
   if (!notes.empty()) {
-    h << "<p class=\"notes\">";
+    h << "<h2 id=\"campaign\">The campaign</h2>\n<p class=\"notes\">";
     for (std::size_t i = 0; i < notes.size(); ++i) h << p.str("/notes/" + std::to_string(i)) << "\n";
     h << "</p>\n";
   }
-  warnings(h, p, "/warnings");
   ship_section(h, p);
   captive_section(h, p);
   h << "<h2 id=\"turning\">Turning circles</h2>\n<p>ITTC measures from the execute (docs/manoeuvres.md); a dash: not reached "
        "in the run or not defined. Rudder positive to starboard.</p>\n";
   manoeuvre_table(h, p, "turning");
+  h << "<p>Steady values: over the fitted steady circle, given only where the run is steady over it (docs/manoeuvres.md); "
+       "a dash otherwise, with a warning under the case.</p>\n";
+  manoeuvre_table(h, p, "turning", true);
   manoeuvre_details(h, p, "turning");
   h << "<h2 id=\"zigzag\">Zigzags</h2>\n<p>δ/ψ zigzags, first order to starboard.</p>\n";
   manoeuvre_table(h, p, "zigzag");

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -128,49 +130,269 @@ void plot_hull(const Ship& ship, const fs::path& out) {
   run_gnuplot(s.str(), out);
 }
 
-void plot_captive(const std::string& title, const std::vector<CaptivePlotPoint>& points, const fs::path& out) {
-  static const char* names[4] = {"X, surge (kN)", "Y, sway (kN)", "N, yaw (kN m)", "K, roll (kN m)"};
+namespace {
+
+constexpr double kPlotDeg = 3.14159265358979323846 / 180.0;
+
+// X', Y' on 1/2 rho U^2 L T and N', K' on 1/2 rho U^2 L^2 T, from the data file's kN and kN m.
+double nondimensional(double value_k, int component, double speed_kn, const CaptivePlotScale& sc) {
+  const double u = speed_kn * 1852.0 / 3600.0;
+  const double q = 0.5 * sc.density_kg_m3 * u * u * sc.length_m * sc.draft_m;
+  return value_k * 1000.0 / (component < 2 ? q : q * sc.length_m);
+}
+
+const char* kCaptiveNames[4] = {"X' (surge)", "Y' (sway)", "N' (yaw)", "K' (roll)"};
+const char* kSeriesColours[6] = {"#1f4e79", "#c00000", "#2e7d32", "#e08000", "#6a1b9a", "#00838f"};
+
+std::string fixed(double v, int decimals) {
   std::ostringstream s;
-  s << header(out, 1400, 1000);
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+
+// Linear interpolation of the track at time t (clamped to the record).
+TrackSample sample_at(const std::vector<TrackSample>& s, double t) {
+  if (t <= s.front().time_s) return s.front();
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (s[i].time_s < t) continue;
+    const double f = (t - s[i - 1].time_s) / (s[i].time_s - s[i - 1].time_s);
+    TrackSample r = s[i - 1];
+    r.time_s = t;
+    r.x_m += f * (s[i].x_m - s[i - 1].x_m);
+    r.y_m += f * (s[i].y_m - s[i - 1].y_m);
+    r.heading_rad += f * (s[i].heading_rad - s[i - 1].heading_rad);
+    r.roll_rad += f * (s[i].roll_rad - s[i - 1].roll_rad);
+    return r;
+  }
+  return s.back();
+}
+
+}  // namespace
+
+void plot_captive_parity(const std::string& title, const std::vector<CaptivePlotPoint>& points,
+                         const CaptivePlotScale& scale, const fs::path& out) {
+  std::ostringstream s;
+  s << header(out, 1400, 1150);
   for (int k = 0; k < 4; ++k) {
-    s << "$pred" << k << " << EOD\n" << std::setprecision(9);
-    for (const auto& p : points) s << p.beta_deg << " " << p.predicted[std::size_t(k)] << " \"" << p.run << "\"\n";
-    s << "EOD\n$meas" << k << " << EOD\n";
+    s << "$p" << k << " << EOD\n" << std::setprecision(9);
     for (const auto& p : points)
-      if (p.measured[std::size_t(k)]) s << p.beta_deg << " " << *p.measured[std::size_t(k)] << " \"" << p.run << "\"\n";
+      if (p.measured[std::size_t(k)])
+        s << nondimensional(*p.measured[std::size_t(k)], k, p.speed_kn, scale) << " "
+          << nondimensional(p.predicted[std::size_t(k)], k, p.speed_kn, scale) << " \"" << p.run << "\"\n";
     s << "EOD\n";
   }
   s << "set multiplot layout 2,2 title '" << gp_text(title)
-    << " (signs of the 5514 data file: drift + moving to starboard, roll = -M_x)'\n"
-    << "set xlabel 'drift angle beta (deg)'\nset offsets 1,1,0,0\n";
-  for (int k = 0; k < 4; ++k)
-    s << "set title '" << names[k] << "'\nset ylabel '" << names[k] << "'\n"
-      << "plot $meas" << k << " using 1:2 with points pt 7 ps 1.4 lc rgb '#1f4e79' title 'measured', "
-      << "$pred" << k << " using 1:2 with points pt 4 ps 1.6 lw 2 lc rgb '#c00000' title 'predicted', "
-      << "$meas" << k << " using 1:2:3 with labels offset 1.2,0.6 font ',8' notitle\n";
+    << ": measured against predicted, non-dimensional (X'', Y'' on 1/2 rho U^2 L T; N'', K'' on 1/2 rho U^2 L^2 T)'\n"
+    << "set size ratio -1\nset xlabel 'measured'\nset ylabel 'predicted'\nset key bottom right box opaque\n";
+  for (int k = 0; k < 4; ++k) {
+    double lo = 0, hi = 0;
+    for (const auto& p : points)
+      if (p.measured[std::size_t(k)]) {
+        for (double v : {nondimensional(*p.measured[std::size_t(k)], k, p.speed_kn, scale),
+                         nondimensional(p.predicted[std::size_t(k)], k, p.speed_kn, scale)}) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      }
+    const double pad = 0.08 * std::max(hi - lo, 1e-9);
+    lo -= pad;
+    hi += pad;
+    const bool cmp = scale.comparable[std::size_t(k)];
+    s << "set xrange [" << lo << ":" << hi << "]\nset yrange [" << lo << ":" << hi << "]\n"
+      << "set title '" << gp_text(kCaptiveNames[k]) << (cmp ? "" : ": not compared (see the table)") << "'\n"
+      << "plot x with lines lc rgb '#555555' title 'agreement', 1.05*x with lines dt 2 lc rgb '#999999' title '+-5 %', "
+      << "0.95*x with lines dt 2 lc rgb '#999999' notitle, "
+      << "$p" << k << " using 1:2 with points pt 7 ps 1.4 lc rgb '" << (cmp ? "#1f4e79" : "#aaaaaa") << "' title 'runs', "
+      << "$p" << k << " using 1:2:3 with labels offset 1.6,0.6 font ',8' notitle\n";
+  }
   s << "unset multiplot\n";
   run_gnuplot(s.str(), out);
 }
 
-void plot_manoeuvre(const std::string& title, const ManoeuvrePlotData& d, const fs::path& out) {
+bool plot_captive_sweep(const std::string& title, const std::vector<CaptivePlotPoint>& points,
+                        const CaptivePlotScale& scale, bool against_rudder, const fs::path& out) {
+  std::map<double, std::vector<const CaptivePlotPoint*>> by_speed;  // rounded to 0.5 kn
+  for (const auto& p : points) {
+    const double other = against_rudder ? p.beta_deg : p.delta_deg;
+    if (std::abs(other) <= 1.0) by_speed[std::round(p.speed_kn * 2.0) / 2.0].push_back(&p);
+  }
+  if (by_speed.empty()) return false;
   std::ostringstream s;
-  s << header(out, 1400, 1000);
-  block(s, "ts", {d.time_s, d.x_m, d.y_m, d.heading_deg, d.rudder_deg, d.order_deg, d.roll_deg});
-  block(s, "exe", {{d.execute_x_m}, {d.execute_y_m}});
-  const auto [size_cmd, to_scale] = track_aspect(d.x_m, d.y_m);
-  s << "set multiplot layout 2,2 title '" << gp_text(title) << "'\n"
+  s << header(out, 1400, 1000) << std::setprecision(9);
+  int series = 0;
+  for (const auto& [speed, list] : by_speed) {
+    s << "$s" << series << " << EOD\n";
+    for (const CaptivePlotPoint* p : list) {
+      s << (against_rudder ? p->delta_deg : p->beta_deg);
+      for (int k = 0; k < 4; ++k) s << " " << nondimensional(p->predicted[std::size_t(k)], k, p->speed_kn, scale);
+      for (int k = 0; k < 4; ++k)
+        s << " " << (p->measured[std::size_t(k)] ? nondimensional(*p->measured[std::size_t(k)], k, p->speed_kn, scale) : NAN);
+      s << " \"" << p->run << "\"\n";
+    }
+    s << "EOD\n";
+    ++series;
+  }
+  s << "set datafile missing 'nan'\nset multiplot layout 2,2 title '" << gp_text(title) << ": against "
+    << (against_rudder ? "rudder (runs at |beta| <= 1 deg)" : "drift (runs at |delta| <= 1 deg)")
+    << ", non-dimensional; filled: measured, open: predicted'\n"
+    << "set xlabel '" << (against_rudder ? "rudder delta (deg, + to starboard)" : "drift beta (deg, + moving to starboard)")
+    << "'\nset offsets 1,1,graph 0.1,graph 0.1\nset key top left box opaque font ',9'\n";
+  for (int k = 0; k < 4; ++k) {
+    s << "set title '" << gp_text(kCaptiveNames[k]) << (scale.comparable[std::size_t(k)] ? "" : ": not compared (see the table)")
+      << "'\nset ylabel '" << gp_text(kCaptiveNames[k]) << "'\nplot ";
+    int i = 0;
+    for (const auto& [speed, list] : by_speed) {
+      const std::string c = kSeriesColours[i % 6];
+      s << (i ? ", " : "") << "$s" << i << " using 1:" << (6 + k) << " with points pt 7 ps 1.5 lc rgb '" << c << "' title '"
+        << fixed(speed, 1) << " kn measured', $s" << i << " using 1:" << (2 + k) << " with points pt 6 ps 1.8 lw 2 lc rgb '"
+        << c << "' title '" << fixed(speed, 1) << " kn predicted', $s" << i << " using 1:" << (6 + k)
+        << ":10 with labels offset 1.4,0.6 font ',8' notitle";
+      ++i;
+    }
+    s << "\n";
+  }
+  s << "unset multiplot\n";
+  run_gnuplot(s.str(), out);
+  return true;
+}
+
+void plot_turning(const std::string& title, const ManoeuvrePlotData& d, const TurningMeasures* t, double lpp,
+                  bool imo_limits, const fs::path& out) {
+  const TrackSample exe = sample_at(d.track, d.execute_time_s);
+  const double c = std::cos(exe.heading_rad), sn = std::sin(exe.heading_rad);
+  auto along = [&](double x, double y) { return (x - exe.x_m) * c + (y - exe.y_m) * sn; };
+  auto across = [&](double x, double y) { return -(x - exe.x_m) * sn + (y - exe.y_m) * c; };
+  const int dir = t && t->direction != 0 ? t->direction : 1;  // +1 port turn: the turn side is +across
+  std::vector<double> xi, eta, time, dpsi, rudder, order, speed, heel;
+  for (std::size_t i = 0; i < d.track.size(); ++i) {
+    const TrackSample& p = d.track[i];
+    xi.push_back(along(p.x_m, p.y_m));
+    eta.push_back(across(p.x_m, p.y_m));
+    time.push_back(p.time_s);
+    dpsi.push_back(-(p.heading_rad - exe.heading_rad) / kPlotDeg);  // to starboard +
+    rudder.push_back(p.rudder_rad / kPlotDeg);
+    order.push_back(i < d.order_deg.size() ? d.order_deg[i] : NAN);
+    speed.push_back(std::hypot(p.u_m_s, p.v_m_s));
+    heel.push_back(dir * p.roll_rad / kPlotDeg);  // outward + (roll is starboard down +)
+  }
+  std::ostringstream s;
+  s << header(out, 1400, 1100);
+  block(s, "trk", {xi, eta});
+  block(s, "ts", {time, dpsi, rudder, order, speed, heel});
+  s << "set multiplot title '" << gp_text(title) << "'\n"
+    << "set size 0.56,0.96\nset origin 0,0\nset size ratio -1\n"
+    << "set title 'track of the centre of gravity from the execute'\n"
+    << "set xlabel 'along the approach heading (m)'\nset ylabel 'across it, to port (m)'\nset key bottom right box opaque\n";
+  auto lpp_text = [&](double m) { return fixed(m, 0) + " m (" + fixed(m / lpp, 2) + " L)"; };
+  const std::string red = "lc rgb '#c00000'";
+  if (t && t->advance_m && t->transfer_m) {
+    const double a = *t->advance_m, tr = dir * *t->transfer_m;
+    s << "set arrow 1 from 0,0 to " << a << ",0 heads size screen 0.008,90 lw 1.5 " << red << "\n"
+      << "set label 1 'advance " << lpp_text(a) << "' at " << 0.5 * a << ",0 center offset 0," << (dir > 0 ? -1 : 1)
+      << " font ',9' tc rgb '#c00000'\n"
+      << "set arrow 2 from " << a << ",0 to " << a << "," << tr << " heads size screen 0.008,90 lw 1.5 " << red << "\n"
+      << "set label 2 'transfer " << lpp_text(*t->transfer_m) << "' at " << a << "," << 0.5 * tr << " left offset 1,0 font ',9' tc rgb '#c00000'\n";
+  }
+  if (t && t->tactical_diameter_m && t->time_to_180_s) {
+    const TrackSample p = sample_at(d.track, d.execute_time_s + *t->time_to_180_s);
+    const double x = along(p.x_m, p.y_m), td = dir * *t->tactical_diameter_m;
+    s << "set arrow 3 from " << x << ",0 to " << x << "," << td << " heads size screen 0.008,90 lw 1.5 lc rgb '#2e7d32'\n"
+      << "set label 3 'tactical diameter " << lpp_text(*t->tactical_diameter_m) << "' at " << x << "," << 0.75 * td
+      << " left offset 1,0 font ',9' tc rgb '#2e7d32'\n";
+  }
+  if (t && t->steady_diameter_m && t->steady_centre_x_m && t->steady_centre_y_m) {
+    const double cx = along(*t->steady_centre_x_m, *t->steady_centre_y_m), cy = across(*t->steady_centre_x_m, *t->steady_centre_y_m);
+    const double r = 0.5 * *t->steady_diameter_m;
+    s << "set object 1 circle at " << cx << "," << cy << " size " << r << " fs empty border lc rgb '#e08000' dt 2 lw 1.5\n"
+      << "set arrow 4 from " << cx - r << "," << cy << " to " << cx + r << "," << cy << " heads size screen 0.008,90 lw 1.5 lc rgb '#e08000'\n"
+      << "set label 4 'steady diameter " << lpp_text(*t->steady_diameter_m) << "' at " << cx << "," << cy
+      << " center offset 0,0.8 font ',9' tc rgb '#e08000'\n";
+  }
+  if (imo_limits) {
+    s << "set arrow 5 from " << 4.5 * lpp << ",graph 0 to " << 4.5 * lpp << ",graph 1 nohead dt 3 lw 1.5 " << red << "\n"
+      << "set label 5 'IMO advance limit 4.5 L' at " << 4.5 * lpp << ",graph 0.5 rotate by 90 center offset -1,0 font ',9' tc rgb '#c00000'\n"
+      << "set arrow 6 from graph 0,first " << dir * 5.0 * lpp << " to graph 1,first " << dir * 5.0 * lpp << " nohead dt 3 lw 1.5 " << red << "\n"
+      << "set label 6 'IMO tactical diameter limit 5 L' at graph 0.02,first " << dir * 5.0 * lpp << " left offset 0," << (dir > 0 ? -1 : 1)
+      << " font ',9' tc rgb '#c00000'\n";
+    // Keep both limit lines in view.
+    double xmax = 4.5 * lpp, ymin = std::min(0.0, dir * 5.0 * lpp), ymax = std::max(0.0, dir * 5.0 * lpp);
+    for (std::size_t i = 0; i < xi.size(); ++i) xmax = std::max(xmax, xi[i]), ymin = std::min(ymin, eta[i]), ymax = std::max(ymax, eta[i]);
+    const double xmin = *std::min_element(xi.begin(), xi.end());
+    const double px = 0.05 * (xmax - xmin), py = 0.05 * (ymax - ymin);
+    s << "set xrange [" << xmin - px << ":" << xmax + px << "]\nset yrange [" << ymin - py << ":" << ymax + py << "]\n";
+  }
+  s << "$exe << EOD\n0 0\nEOD\n"
+    << "plot $trk using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'track', $exe using 1:2 with points pt 7 ps 1.5 "
+    << red << " title 'execute'\n"
+    << "unset arrow\nunset label\nunset object\nset autoscale xy\nset size noratio\nset key top right box opaque font ',9'\n"
+    << "set xlabel 'time (s)'\n"
+    << "set size 0.44,0.32\nset origin 0.56,0.64\nset title 'heading change and rudder (positive to starboard)'\n"
+    << "set ylabel 'heading change (deg)'\nset y2label 'rudder (deg)'\nset y2tics\nset ytics nomirror\n"
+    << "plot $ts using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'heading change', "
+    << "$ts using 1:3 axes x1y2 with lines lw 2 lc rgb '#c00000' title 'rudder'\n"
+    << "unset y2tics\nunset y2label\nset ytics mirror\n"
+    << "set origin 0.56,0.32\nset title 'speed'\nset ylabel 'speed (m/s)'\n"
+    << "plot $ts using 1:5 with lines lw 2 lc rgb '#1f4e79' title 'speed of the CG'\n"
+    << "set origin 0.56,0.0\nset title 'heel (positive outward, as in the tables)'\nset ylabel 'heel (deg)'\n";
+  if (t && t->steady_heel_rad && t->steady_fit_start_time_s)
+    s << "set arrow 1 from " << *t->steady_fit_start_time_s << "," << *t->steady_heel_rad / kPlotDeg << " to "
+      << d.track.back().time_s << "," << *t->steady_heel_rad / kPlotDeg << " nohead dt 2 lw 1.5 lc rgb '#e08000'\n"
+      << "set label 1 'steady heel " << fixed(*t->steady_heel_rad / kPlotDeg, 2) << " deg' at " << *t->steady_fit_start_time_s << ","
+      << *t->steady_heel_rad / kPlotDeg << " left offset 0,0.8 font ',9' tc rgb '#e08000'\n";
+  s << "plot $ts using 1:6 with lines lw 2 lc rgb '#1f4e79' title 'heel'\n"
+    << "unset multiplot\n";
+  run_gnuplot(s.str(), out);
+}
+
+void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const ZigzagMeasures* z, double check_deg,
+                 const fs::path& out) {
+  const TrackSample exe = sample_at(d.track, d.execute_time_s);
+  std::vector<double> time, dpsi, rudder, order, x, y, heel;
+  for (std::size_t i = 0; i < d.track.size(); ++i) {
+    const TrackSample& p = d.track[i];
+    time.push_back(p.time_s);
+    dpsi.push_back(-(p.heading_rad - exe.heading_rad) / kPlotDeg);
+    rudder.push_back(p.rudder_rad / kPlotDeg);
+    order.push_back(i < d.order_deg.size() ? d.order_deg[i] : NAN);
+    x.push_back(p.x_m);
+    y.push_back(p.y_m);
+    heel.push_back(p.roll_rad / kPlotDeg);
+  }
+  std::ostringstream s;
+  s << header(out, 1400, 1050);
+  block(s, "ts", {time, dpsi, rudder, order, heel});
+  block(s, "trk", {x, y});
+  std::vector<double> et, ev;
+  if (z)
+    for (std::size_t i = 0; i < z->extremum_times_s.size(); ++i) {
+      et.push_back(z->extremum_times_s[i]);
+      ev.push_back(-z->extremum_heading_change_rad[i] / kPlotDeg);
+    }
+  block(s, "ext", {et, ev});
+  s << "set multiplot title '" << gp_text(title) << "'\n"
+    << "set size 1,0.56\nset origin 0,0.42\nset title 'heading change and rudder against time (both positive to starboard); "
+    << "dashed: the check angles'\nset xlabel 'time (s)'\nset ylabel 'angle (deg)'\nset key top right box opaque font ',9'\n"
+    << "set offsets 0,0,graph 0.12,graph 0.12\n"
+    << "set arrow 1 from graph 0,first " << check_deg << " to graph 1,first " << check_deg << " nohead dt 2 lc rgb '#777777'\n"
+    << "set arrow 2 from graph 0,first " << -check_deg << " to graph 1,first " << -check_deg << " nohead dt 2 lc rgb '#777777'\n";
+  static const char* ordinal[] = {"first", "second", "third", "fourth", "fifth", "sixth"};
+  if (z)
+    for (std::size_t i = 0; i < z->overshoots_rad.size() && i < et.size() && i < 6; ++i)
+      s << "set label " << 10 + i << " '" << ordinal[i] << " overshoot " << fixed(z->overshoots_rad[i] / kPlotDeg, 2) << " deg' at "
+        << et[i] << "," << ev[i] << " center offset 0," << (ev[i] >= 0 ? 1.0 : -1.0) << " font ',9' tc rgb '#1f4e79'\n";
+  s << "plot $ts using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'heading change', "
+    << "$ts using 1:3 with lines lw 2 lc rgb '#c00000' title 'rudder', "
+    << "$ts using 1:4 with lines dt 3 lc rgb '#c00000' title 'rudder order', "
+    << "$ext using 1:2 with points pt 7 ps 1.3 lc rgb '#1f4e79' title 'heading extrema'\n"
+    << "unset arrow\nunset label\nset offsets 0,0,0,0\n";
+  const auto [size_cmd, to_scale] = track_aspect(x, y);
+  s << "set size 0.5,0.42\nset origin 0,0\n" << size_cmd
     << "set title 'track of the centre of gravity (earth frame" << (to_scale ? "" : ", axes not to scale") << ")'\n"
-    << size_cmd
     << "set xlabel 'x (m)'\nset ylabel 'y, to port (m)'\n"
-    << "plot $ts using 2:3 with lines lw 2 lc rgb '#1f4e79' title 'track', "
-    << "$exe using 1:2 with points pt 7 ps 1.5 lc rgb '#c00000' title 'execute'\n"
-    << "set size noratio\nset xlabel 'time (s)'\n"
-    << "set title 'heading (positive to port)'\nset ylabel 'heading (deg)'\n"
-    << "plot $ts using 1:4 with lines lw 2 lc rgb '#1f4e79' title 'heading'\n"
-    << "set title 'rudder (positive turns to starboard)'\nset ylabel 'rudder (deg)'\n"
-    << "plot $ts using 1:5 with lines lw 2 lc rgb '#1f4e79' title 'actual', $ts using 1:6 with lines dt 2 lc rgb '#c00000' title 'order'\n"
-    << "set title 'heel (positive starboard down)'\nset ylabel 'roll (deg)'\n"
-    << "plot $ts using 1:7 with lines lw 2 lc rgb '#1f4e79' title 'heel'\n"
+    << "plot $trk using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'track'\n"
+    << "set size noratio\nset size 0.5,0.42\nset origin 0.5,0\nset title 'heel (positive starboard down)'\n"
+    << "set xlabel 'time (s)'\nset ylabel 'heel (deg)'\n"
+    << "plot $ts using 1:5 with lines lw 2 lc rgb '#1f4e79' title 'heel'\n"
     << "unset multiplot\n";
   run_gnuplot(s.str(), out);
 }

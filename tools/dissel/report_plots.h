@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dissel/core/ship.h"
+#include "dissel/manoeuvres/measures.h"
 
 namespace dissel::cli {
 
@@ -31,24 +32,48 @@ struct PlotSeries {
 // The hull mesh in the hull frame: a 3-D wireframe and the profile and plan views.
 void plot_hull(const Ship& ship, const std::filesystem::path& out);
 
-// Captive: X, Y, N, K against the drift angle of the file, measured and predicted.
+// Captive data set: one point per run, forces in kN and moments in kN m as in the data file,
+// with the run's speed for the non-dimensional form (X', Y' on 1/2 rho U^2 L T; N', K' on
+// 1/2 rho U^2 L^2 T).
 struct CaptivePlotPoint {
   std::string run;
-  double beta_deg = 0;
+  double beta_deg = 0, delta_deg = 0, speed_kn = 0;
   std::array<double, 4> predicted{};
   std::array<std::optional<double>, 4> measured{};
 };
-void plot_captive(const std::string& title, const std::vector<CaptivePlotPoint>& points,
-                  const std::filesystem::path& out);
-
-// A manoeuvre's time series: the track (earth x, y in m), heading change, rudder and heel
-// against time.
-struct ManoeuvrePlotData {
-  std::vector<double> time_s, x_m, y_m, heading_deg, rudder_deg, order_deg, roll_deg;
-  double execute_time_s = 0;
-  double execute_x_m = 0, execute_y_m = 0;  // the CG at the execute
+struct CaptivePlotScale {
+  double density_kg_m3 = 1025, length_m = 1, draft_m = 1;
+  std::array<bool, 4> comparable{true, true, true, true};  // false: drawn grey, "not compared"
 };
-void plot_manoeuvre(const std::string& title, const ManoeuvrePlotData& d, const std::filesystem::path& out);
+// Measured against predicted, one panel per component, with the line of agreement and the
+// +-5 % band; non-dimensional.
+void plot_captive_parity(const std::string& title, const std::vector<CaptivePlotPoint>& points,
+                         const CaptivePlotScale& scale, const std::filesystem::path& out);
+// The components against drift (runs with |delta| <= 1 deg) or against rudder (runs with
+// |beta| <= 1 deg), one series per speed (rounded to 0.5 kn), measured and predicted;
+// non-dimensional. Returns false (and writes nothing) when no run is in the sweep.
+bool plot_captive_sweep(const std::string& title, const std::vector<CaptivePlotPoint>& points,
+                        const CaptivePlotScale& scale, bool against_rudder, const std::filesystem::path& out);
+
+// A manoeuvre's record, for the turning and zigzag figures: the samples up to the end of the
+// run (or up to where it diverged) and the rudder order at each.
+struct ManoeuvrePlotData {
+  std::vector<TrackSample> track;
+  std::vector<double> order_deg;
+  double execute_time_s = 0;
+};
+// The turning circle: the track in the frame of the execute (along and across the approach
+// heading), with advance, transfer and tactical diameter drawn at the 90 and 180 degree
+// points, the fitted steady circle with its diameter, and the IMO limits (4.5 L, 5 L) when
+// `imo_limits`; heading change and rudder, speed, and heel (outward positive, as the tables
+// give it) against time. `t` may be null (no measures).
+void plot_turning(const std::string& title, const ManoeuvrePlotData& d, const TurningMeasures* t, double length_pp_m,
+                  bool imo_limits, const std::filesystem::path& out);
+// The zigzag: heading change and rudder on one axis against time (both positive to
+// starboard), the check angles, and each overshoot marked at its extremum and labelled; the
+// track and the heel beside it.
+void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const ZigzagMeasures* z, double check_deg,
+                 const std::filesystem::path& out);
 
 // An inverse case: the recovered rudder with its band against the reference, and the given
 // and re-simulated tracks.
