@@ -12,11 +12,21 @@ target_include_directories(dissel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_
 if(DISSEL_SANITIZE)
   target_compile_definitions(dissel_test_support INTERFACE DISSEL_TEST_UNDER_SANITIZERS)
 endif()
+# The test programs whose own units instantiate the numerics they test (the hull pressure
+# integrals, the panel and lattice solvers, the simulator for other scalar types, from the
+# library's headers) keep the build type's optimisation when DISSEL_DRIVER_CXX_FLAGS lowers
+# it for the rest: at -O0 under the sanitizers they ran 3.5-10 times slower (measured
+# 2026-12-21, docs/performance.md), where the others ran as before.
+set(DISSEL_NUMERIC_TESTS dissel_hull_test free_motion_test panel_added_mass_test double_body_test lifting_surface_test
+    rudder_test submerged_body_test rudder_inflow_test kvlcc2_test symmetry_test)
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings dissel_driver_flags
+  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings
                         GTest::gtest GTest::gtest_main)
+  if(NOT name IN_LIST DISSEL_NUMERIC_TESTS)
+    target_link_libraries(${name} PRIVATE dissel_driver_flags)
+  endif()
   # The dissel processes that the CLI and report tests start keep the potential-flow hull's
   # precompute in the build tree's own cache folder, not the user's (hydro/double_body_cache.h).
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60

@@ -294,6 +294,68 @@ TEST_F(CliTest, DivergingSimulationExits4AndLeavesNoFile) {
       << "left in the output folder: " << entries(dir_ / "out").front();
 }
 
+// dissel plot DIR draws the report's figures for the output folder of each command; a folder
+// with nothing it knows, or a manoeuvre.json that does not fit its time series, is refused with
+// exit 2 before anything is drawn.
+TEST_F(CliTest, PlotDrawsTheFiguresOfEachCommandsOutputFolder) {
+  auto is_png = [](const fs::path& f) {
+    const std::string png = read_text(f);
+    return png.size() > 5000 && png.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+  };
+  const std::string kvlcc2 = ship("kvlcc2-l7.json");
+  ASSERT_EQ(dissel("turning " + kvlcc2 + " --speed-m-s 1.1725 --rudder-deg 35 --duration-s 200 --out turn --json").exit_code, 0);
+  const Json turn = Json::parse(read_text(dir_ / "turn" / "manoeuvre.json"));
+  EXPECT_EQ(turn.at("kind"), "turning");
+  EXPECT_GT(turn.at("execute_time_s").get<double>(), 0.0);
+  ASSERT_EQ(dissel("zigzag " + kvlcc2 + " --speed-m-s 1.1725 --rudder-deg 10 --heading-deg 10 --duration-s 120 --out zig").exit_code, 0);
+  write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n5,0\n8,15\n40,15\n");
+  ASSERT_EQ(dissel("simulate " + kvlcc2 + " --speed-m-s 1.1725 --rudder-csv rudder.csv --out sim").exit_code, 0);
+  write_text(dir_ / "cases.csv",
+             "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN\n1,-4,0,0,2.28,-0.02\n2,0,0,0,2.28,0.0\n3,4,0,0,2.28,0.02\n"
+             "4,0,20,0,2.28,0.01\n");
+  ASSERT_EQ(dissel("captive " + kvlcc2 + " --cases cases.csv --out cap").exit_code, 0);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"turn", {"turning.png"}}, {"zig", {"zigzag.png"}}, {"sim", {"timeseries.png"}},
+      {"cap", {"captive-parity.png", "captive-drift.png", "captive-rudder.png"}}};
+  for (const auto& [folder, files] : expected) {
+    const Result r = dissel("plot " + folder);
+    ASSERT_EQ(r.exit_code, 0) << folder << ": " << r.err;
+    std::vector<std::string> drawn = entries(dir_ / folder / "plots");
+    std::sort(drawn.begin(), drawn.end());
+    std::vector<std::string> want = files;
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(drawn, want) << folder;
+    for (const auto& f : files) EXPECT_TRUE(is_png(dir_ / folder / "plots" / f)) << folder << "/" << f;
+  }
+  // --out puts them elsewhere.
+  ASSERT_EQ(dissel("plot zig --out figures").exit_code, 0);
+  EXPECT_TRUE(is_png(dir_ / "figures" / "zigzag.png"));
+
+  // Refused: nothing to plot; an execute time outside the record; a kind it does not know.
+  fs::create_directories(dir_ / "empty");
+  Result r = dissel("plot empty");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("empty"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("timeseries.csv"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "empty" / "plots"));
+  Json bad = turn;
+  bad["execute_time_s"] = 1e6;
+  fs::remove_all(dir_ / "turn" / "plots");
+  write_text(dir_ / "turn" / "manoeuvre.json", bad.dump());
+  r = dissel("plot turn");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("manoeuvre.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/execute_time_s"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "turn" / "plots"));
+  bad = turn;
+  bad["kind"] = "crash stop";
+  write_text(dir_ / "turn" / "manoeuvre.json", bad.dump());
+  r = dissel("plot turn");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/kind"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "turn" / "plots"));
+}
+
 TEST_F(CliTest, SimulateWithRudderCsvWritesAFiniteTimeSeries) {
   write_text(dir_ / "rudder.csv", "time_s,rudder_deg\n0,0\n5,0\n10,20\n30,20\n");
   const Result r =

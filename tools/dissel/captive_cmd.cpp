@@ -340,6 +340,15 @@ void register_captive_commands(CLI::App& app, std::vector<std::pair<CLI::App*, A
       std::filesystem::create_directories(o->out_dir, ec);
       if (ec) throw InputError(o->out_dir, "", "a folder that can be created", ec.message());
       write_file_atomic(o->out_dir + "/captive.csv", to_csv(ship, *o, runs));
+      // What `dissel plot` needs beside the forces: the scales of the non-dimensional form and
+      // whether the surge can be compared (only with the tests' propeller rate given).
+      nlohmann::json j = to_json(ship, *o, runs);
+      j["kind"] = "captive";
+      j["density_kg_m3"] = ship.water.density_kg_m3;
+      j["length_pp_m"] = ship.particulars.length_pp_m;
+      j["draft_m"] = ship.particulars.draft_m;
+      j["propeller_rps_given"] = o->propeller_rps.has_value();
+      write_file_atomic(o->out_dir + "/captive.json", j.dump(2) + "\n");
     }
     if (o->json) {
       std::cout << to_json(ship, *o, runs).dump(2) << "\n";

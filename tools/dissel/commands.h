@@ -16,6 +16,11 @@ struct KelvinFlow;
 
 namespace dissel::cli {
 
+// What the inverse's rudder band is, said wherever it is shown (invert, report).
+inline constexpr const char* kInverseBandDescription =
+    "95 %: +-1.96 sqrt(sigma^2 + bias^2), the posterior sigma from the noise and the estimated smoothing bias; "
+    "excludes model error";
+
 // A subcommand's work, run after parsing succeeds. Returns the process exit code.
 using Action = std::function<int()>;
 
@@ -29,6 +34,7 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
 
 void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 void register_report_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+void register_plot_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 
 // The command line as typed (shell-quoted), for the report's reproducibility section.

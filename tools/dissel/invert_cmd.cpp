@@ -116,8 +116,7 @@ Json summary_json(const InvertOptions& o, const Ship& ship, const InverseResult&
               {"termination", r.termination},
               {"converged", r.stopping == "closed_form" ? Json(nullptr) : Json(r.converged)},
               {"stopping", r.stopping},
-              {"band", "95 %: +-1.96 sqrt(sigma^2 + bias^2), the posterior sigma from the noise and the estimated "
-                       "smoothing bias; excludes model error"},
+              {"band", kInverseBandDescription},
               {"active_limits", limits},
               {"smoothing_weight_1_rad", r.smoothing_weight},
               {"smoothing_choice", r.smoothing_choice},

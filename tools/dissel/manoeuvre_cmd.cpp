@@ -57,6 +57,18 @@ constexpr const char* kIntervalBasis =
     "95 %: value +- 1.96 sigma, sigma linearised from the calibration's covariance of the constants (central differences "
     "at +-1 standard error); the constants' uncertainty only, not model error";
 
+// Beside timeseries.csv (--out), the measures as --json prints them, with what `dissel plot`
+// needs to draw the manoeuvre: its kind, the execute time and the ship's length.
+void write_manoeuvre_json(const std::string& out_dir, nlohmann::json j, const std::string& kind, double execute_time_s,
+                          double length_pp_m) {
+  if (out_dir.empty()) return;
+  j["kind"] = kind;
+  j["execute_time_s"] = execute_time_s;
+  j["length_pp_m"] = length_pp_m;
+  j["timeseries_csv"] = "timeseries.csv";
+  write_file_atomic(out_dir + "/manoeuvre.json", j.dump(2) + "\n");
+}
+
 }  // namespace
 
 void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions) {
@@ -93,7 +105,7 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
             });
       write_outputs(*o, model, run);
       const double lpp = ship.particulars.length_pp_m;
-      if (o->json) {
+      {
         nlohmann::json j = {
             {"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"approach_speed_m_s", setup.approach_speed_m_s},
             {"propeller_rps", run.propeller_rps}, {"propeller_rps_solved", run.propeller_rps_solved},
@@ -114,8 +126,10 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
           j["interval_basis"] = kIntervalBasis;
           j["calibration"] = *calibration_path;
         }
-        std::cout << j.dump(2) << "\n";
-      } else {
+        write_manoeuvre_json(o->out_dir, j, "turning", run.execute_time_s, lpp);
+        if (o->json) std::cout << j.dump(2) << "\n";
+      }
+      if (!o->json) {
         std::cout << "Turning circle of " << ship.name << ", rudder " << *rudder_deg << " deg at "
                   << setup.approach_speed_m_s << " m/s, propeller " << std::setprecision(4) << run.propeller_rps
                   << " rps" << (run.propeller_rps_solved ? " (self-propulsion)" : "") << "\n";
@@ -177,7 +191,7 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
               return values(measures_of(r));
             });
       write_outputs(*o, model, run);
-      if (o->json) {
+      {
         nlohmann::json j = {{"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"heading_deg", *heading_deg},
                             {"approach_speed_m_s", setup.approach_speed_m_s}, {"propeller_rps", run.propeller_rps},
                             {"first_overshoot_deg", opt(m.first_overshoot_rad, 1 / kDeg)},
@@ -190,8 +204,10 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
           j["interval_basis"] = kIntervalBasis;
           j["calibration"] = *calibration_path;
         }
-        std::cout << j.dump(2) << "\n";
-      } else {
+        write_manoeuvre_json(o->out_dir, j, "zigzag", run.execute_time_s, ship.particulars.length_pp_m);
+        if (o->json) std::cout << j.dump(2) << "\n";
+      }
+      if (!o->json) {
         std::cout << "Zigzag " << *rudder_deg << "/" << *heading_deg << " of " << ship.name << " at "
                   << setup.approach_speed_m_s << " m/s\n"
                   << "  first overshoot          " << show(m.first_overshoot_rad, 1 / kDeg, 2, "deg")

@@ -713,7 +713,7 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   const InverseResult r = invert_track(model, model.parameters, in.track, io);
   double max_sigma = 0;
   for (double s : r.rudder_sigma_rad) max_sigma = std::max(max_sigma, s);
-  Json j = {{"id", c.id}, {"name", c.name}, {"method", r.method}, {"track", in.description},
+  Json j = {{"id", c.id}, {"name", c.name}, {"method", r.method}, {"track", in.description}, {"band", kInverseBandDescription},
             {"fixes", in.track.size()}, {"speed_m_s", c.speed_m_s}, {"status", r.status}, {"warnings", r.warnings},
             {"converged", r.stopping == "closed_form" ? Json(nullptr) : Json(r.converged)}, {"stopping", r.stopping},
             {"smoothing_choice", r.smoothing_choice},
@@ -860,9 +860,12 @@ Json summary_json(const ReportCampaign& c, const Json& ship, const Json& captive
   for (std::size_t i = 0; i < inverse.size(); ++i) {
     const Json& v = inverse[i];
     const std::string b = "/inverse/" + std::to_string(i);
-    if (v.contains("reference_rms_error_deg"))
+    if (v.contains("reference_rms_error_deg")) {
       line(v.at("name"), "rudder", "RMS error against the reference rudder", v.at("reference_rms_error_deg"), "deg",
            b + "/reference_rms_error_deg", "status " + v.at("status").get<std::string>());
+      line(v.at("name"), "rudder band", "share of knots whose band holds the reference", v.at("band_coverage"), "",
+           b + "/band_coverage", std::string("band: ") + kInverseBandDescription);
+    }
     line(v.at("name"), "track", "RMS error of the re-simulated track", v.value("rms_track_error_m", Json(nullptr)), "m",
          b + "/rms_track_error_m", "status " + v.at("status").get<std::string>());
   }

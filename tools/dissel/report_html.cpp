@@ -374,7 +374,8 @@ void inverse_section(std::ostringstream& h, const Page& p) {
     if (p.has(b + "/rudder_prior")) h << ", rudder prior " << p.str(b + "/rudder_prior");
     if (p.has(b + "/initial_rudder_deg") && !p.at(b + "/initial_rudder_deg").is_null())
       h << ", rudder at the first fix given (" << p.num(b + "/initial_rudder_deg") << " deg)";
-    h << ", status " << p.str(b + "/status") << ", run time " << p.num(b + "/seconds") << " s.</p>\n";
+    h << ", status " << p.str(b + "/status") << ", run time " << p.num(b + "/seconds") << " s. The band: " << p.str(b + "/band")
+      << ".</p>\n";
     warnings(h, p, b + "/warnings");
     kv_table(h, p, b,
              {{"fixes", "fixes"}, {"speed_m_s", "approach speed (m/s)"}, {"noise_m", "position noise (m)"},

@@ -397,6 +397,41 @@ void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const Zig
   run_gnuplot(s.str(), out);
 }
 
+void plot_timeseries(const std::string& title, const ManoeuvrePlotData& d, const fs::path& out) {
+  std::vector<double> time, heading, rudder, order, x, y, speed, heel;
+  for (std::size_t i = 0; i < d.track.size(); ++i) {
+    const TrackSample& p = d.track[i];
+    time.push_back(p.time_s);
+    heading.push_back(p.heading_rad / kPlotDeg);
+    rudder.push_back(p.rudder_rad / kPlotDeg);
+    order.push_back(i < d.order_deg.size() ? d.order_deg[i] : NAN);
+    x.push_back(p.x_m);
+    y.push_back(p.y_m);
+    speed.push_back(std::hypot(p.u_m_s, p.v_m_s));
+    heel.push_back(p.roll_rad / kPlotDeg);
+  }
+  std::ostringstream s;
+  s << header(out, 1400, 1000);
+  block(s, "ts", {time, heading, rudder, order, speed, heel});
+  block(s, "trk", {x, y});
+  const auto [size_cmd, to_scale] = track_aspect(x, y);
+  s << "set multiplot layout 2,2 title '" << gp_text(title) << "'\n" << size_cmd
+    << "set title 'track of the centre of gravity (earth frame" << (to_scale ? "" : ", axes not to scale") << ")'\n"
+    << "set xlabel 'x (m)'\nset ylabel 'y, to port (m)'\n"
+    << "plot $trk using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'track'\n"
+    << "set size noratio\nset xlabel 'time (s)'\nset title 'heading (positive to port) and rudder (positive to starboard)'\n"
+    << "set ylabel 'heading (deg)'\nset y2label 'rudder (deg)'\nset y2tics\nset ytics nomirror\n"
+    << "plot $ts using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'heading', "
+    << "$ts using 1:3 axes x1y2 with lines lw 2 lc rgb '#c00000' title 'rudder', "
+    << "$ts using 1:4 axes x1y2 with lines dt 3 lc rgb '#c00000' title 'rudder order'\n"
+    << "unset y2tics\nunset y2label\nset ytics mirror\n"
+    << "set title 'speed'\nset ylabel 'speed (m/s)'\nplot $ts using 1:5 with lines lw 2 lc rgb '#1f4e79' title 'speed of the CG'\n"
+    << "set title 'heel (positive starboard down)'\nset ylabel 'heel (deg)'\n"
+    << "plot $ts using 1:6 with lines lw 2 lc rgb '#1f4e79' title 'heel'\n"
+    << "unset multiplot\n";
+  run_gnuplot(s.str(), out);
+}
+
 void plot_inverse(const std::string& title, const InversePlotData& d, const fs::path& out) {
   std::ostringstream s;
   s << header(out, 1400, 700);
@@ -406,7 +441,7 @@ void plot_inverse(const std::string& title, const InversePlotData& d, const fs::
   block(s, "sim", {d.sim_x_m, d.sim_y_m});
   s << "set multiplot layout 1,2 title '" << gp_text(title) << "'\n"
     << "set title 'rudder: recovered, 95 % band, reference'\nset xlabel 'time (s)'\nset ylabel 'rudder (deg)'\n"
-    << "plot $knots using 1:3:4 with filledcurves fc rgb '#c6dbef' title '95 % band', "
+    << "plot $knots using 1:3:4 with filledcurves fc rgb '#c6dbef' title '95 % band (noise and smoothing bias, no model error)', "
     << "$knots using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'recovered'";
   if (!d.reference_time_s.empty()) s << ", $ref using 1:2 with lines dt 2 lw 2 lc rgb '#c00000' title 'reference'";
   const auto [size_cmd, to_scale] = track_aspect(d.sim_x_m.empty() ? d.track_x_m : d.sim_x_m,

@@ -75,6 +75,10 @@ void plot_turning(const std::string& title, const ManoeuvrePlotData& d, const Tu
 void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const ZigzagMeasures* z, double check_deg,
                  const std::filesystem::path& out);
 
+// Any run (dissel simulate): the track in the earth frame, heading and rudder, speed and heel
+// against time.
+void plot_timeseries(const std::string& title, const ManoeuvrePlotData& d, const std::filesystem::path& out);
+
 // An inverse case: the recovered rudder with its band against the reference, and the given
 // and re-simulated tracks.
 struct InversePlotData {
