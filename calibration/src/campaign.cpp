@@ -1229,28 +1229,50 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["stages"] = stages;
   j["evaluations"] = {{"model", r.evaluations}, {"from_checkpoint", r.cached_evaluations}, {"failed", r.failed_evaluations},
                       {"wall_time_s", r.wall_time_s}};
-  // Per quantity: RMS of E% before and after.
-  std::map<std::string, std::pair<double, int>> before, after;
+  // Per quantity, before and after: the RMS of E% over the measurements whose |D| is at least
+  // kErrorPctUncertainties times their uncertainty (E% of a value near zero says nothing: a
+  // yaw moment of 1 % of the range "worsened" the RMS from 56 to 99 %), and the RMS of the
+  // normalised residual (S - D)/sigma over all of them, which stays meaningful near zero.
+  constexpr double kErrorPctUncertainties = 5.0;
+  using Sums = std::map<std::string, std::pair<double, int>>;
+  Sums before, after, z_before, z_after;
+  std::map<std::string, int> left_out;
+  auto add = [](Sums& s, const std::string& k, double v) {
+    if (!std::isfinite(v)) return;
+    s[k].first += v * v;
+    ++s[k].second;
+  };
   for (std::size_t i = 0; i < p.measurements.size(); ++i) {
     const Measurement& m = p.measurements[i];
     const std::string key = m.dataset + "/" + m.quantity.substr(0, m.quantity.find('@'));
-    if (r.start_prediction.values.size() == p.measurements.size())
-      if (auto e = error_pct(m.measured, r.start_prediction.values[i])) { before[key].first += *e * *e; ++before[key].second; }
-    if (r.fit_prediction.values.size() == p.measurements.size())
-      if (auto e = error_pct(m.measured, fitted_value(r, i))) { after[key].first += *e * *e; ++after[key].second; }
+    const bool e_ok = std::abs(m.measured) >= kErrorPctUncertainties * m.uncertainty;
+    if (!e_ok) ++left_out[key];
+    if (r.start_prediction.values.size() == p.measurements.size()) {
+      const double sv = r.start_prediction.values[i];
+      if (auto e = error_pct(m.measured, sv); e && e_ok) add(before, key, *e);
+      add(z_before, key, (sv - m.measured) / m.uncertainty);
+    }
+    if (r.fit_prediction.values.size() == p.measurements.size()) {
+      const double fv = fitted_value(r, i);
+      if (auto e = error_pct(m.measured, fv); e && e_ok) add(after, key, *e);
+      add(z_after, key, (fv - m.measured) / m.uncertainty);
+    }
   }
-  nlohmann::json rms = nlohmann::json::object();
+  nlohmann::json rms = nlohmann::json::object(), rms_z = nlohmann::json::object();
   std::set<std::string> keys;
-  for (const auto& [k, v] : before) keys.insert(k);
-  for (const auto& [k, v] : after) keys.insert(k);
+  for (const Sums* s : {&before, &after, &z_before, &z_after})
+    for (const auto& [k, v] : *s) keys.insert(k);
   for (const std::string& k : keys) {
-    auto val = [&](const std::map<std::string, std::pair<double, int>>& m) {
+    auto val = [&](const Sums& m) {
       auto it = m.find(k);
       return it == m.end() || it->second.second == 0 ? nlohmann::json(nullptr) : number_or_null(std::sqrt(it->second.first / it->second.second));
     };
-    rms[k] = {{"start", val(before)}, {"fit", val(after)}};
+    rms[k] = {{"start", val(before)}, {"fit", val(after)}, {"left_out", left_out.count(k) ? left_out[k] : 0}};
+    rms_z[k] = {{"start", val(z_before)}, {"fit", val(z_after)}};
   }
   j["rms_error_pct"] = rms;
+  j["rms_error_pct_rule"] = "over the measurements with |measured| >= 5 uncertainties; left_out counts the others";
+  j["rms_normalised_residual"] = rms_z;
   nlohmann::json cv = nlohmann::json::array();
   for (const CrossValidationCase& x : r.cross_validation) {
     nlohmann::json ms = nlohmann::json::array();

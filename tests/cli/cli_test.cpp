@@ -314,9 +314,10 @@ TEST_F(CliTest, PlotDrawsTheFiguresOfEachCommandsOutputFolder) {
              "run,beta_deg,delta_deg,heel_deg,speed_kn,sway_kN\n1,-4,0,0,2.28,-0.02\n2,0,0,0,2.28,0.0\n3,4,0,0,2.28,0.02\n"
              "4,0,20,0,2.28,0.01\n");
   ASSERT_EQ(dissel("captive " + kvlcc2 + " --cases cases.csv --out cap").exit_code, 0);
+  ASSERT_EQ(dissel("invert " + kvlcc2 + " --track sim/timeseries.csv --speed-m-s 1.1725 --noise-m 0.01 --out inv").exit_code, 0);
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
       {"turn", {"turning.png"}}, {"zig", {"zigzag.png"}}, {"sim", {"timeseries.png"}},
-      {"cap", {"captive-parity.png", "captive-drift.png", "captive-rudder.png"}}};
+      {"cap", {"captive-parity.png", "captive-drift.png", "captive-rudder.png"}}, {"inv", {"inverse.png"}}};
   for (const auto& [folder, files] : expected) {
     const Result r = dissel("plot " + folder);
     ASSERT_EQ(r.exit_code, 0) << folder << ": " << r.err;

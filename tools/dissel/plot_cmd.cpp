@@ -206,8 +206,13 @@ std::vector<Figure> inverse_figures(const fs::path& dir) {
   }
   {
     const CsvTable t = read_csv(residuals.string());
-    const int x = t.column("x_m"), y = t.column("y_m");
-    for (std::size_t i = 0; i < t.rows.size(); ++i) d->track_x_m.push_back(t.number(i, x)), d->track_y_m.push_back(t.number(i, y));
+    const int time = t.column("time_s"), x = t.column("x_m"), y = t.column("y_m"), res = t.column("residual_m");
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      d->track_x_m.push_back(t.number(i, x));
+      d->track_y_m.push_back(t.number(i, y));
+      d->residual_time_s.push_back(t.number(i, time));
+      d->residual_m.push_back(t.number(i, res));
+    }
   }
   if (d->knot_time_s.empty()) throw InputError(rudder.string(), "", "at least one knot", "none");
   figures.push_back({"inverse.png", [d, dir](const fs::path& out) { plot_inverse("dissel invert: " + dir.string(), *d, out); }});

@@ -772,6 +772,10 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
   pd.track_y_m = in.track.y_m;
   pd.sim_x_m = r.sim_x_m;
   pd.sim_y_m = r.sim_y_m;
+  for (std::size_t i = 0; i < in.track.size() && i < r.residual_x_m.size(); ++i) {
+    pd.residual_time_s.push_back(in.track.time_s[i]);
+    pd.residual_m.push_back(std::hypot(r.residual_x_m[i], r.residual_y_m[i]));
+  }
   const std::string plot_rel = plot_file("inverse", c.id);
   plot_inverse(c.name, pd, staging / plot_rel);
   j["plot"] = plot_rel;

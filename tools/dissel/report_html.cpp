@@ -459,11 +459,16 @@ void calibration_section(std::ostringstream& h, const Page& p) {
     for (std::size_t i = 0; i < ne.size(); ++i) h << " " << p.str("/calibration/identifiability/no_effect/" + std::to_string(i));
     h << "</p>\n";
   }
-  h << "<h3>RMS of E% per data set and quantity</h3>\n<table><tr><th class=\"t\">quantity</th><th>before</th><th>after</th></tr>\n";
+  h << "<h3>Agreement per data set and quantity, before and after the fit</h3>\n<p>The RMS of the normalised residual "
+       "(S − D)/σ over every measurement, which stays meaningful near zero, and the RMS of E% "
+       << p.str("/calibration/rms_error_pct_rule") << ".</p>\n<table><tr><th class=\"t\">quantity</th><th>(S − D)/σ before</th>"
+       "<th>after</th><th>E% before</th><th>after</th><th>left out of E%</th></tr>\n";
   const Json& rms = p.at("/calibration/rms_error_pct");
   for (auto it = rms.begin(); it != rms.end(); ++it) {
     const std::string q = "/calibration/rms_error_pct/" + json_pointer_token(it.key());
-    h << "<tr><td class=\"t\">" << escape(it.key()) << "</td><td>" << p.num(q + "/start") << "</td><td>" << p.num(q + "/fit")
+    const std::string z = "/calibration/rms_normalised_residual/" + json_pointer_token(it.key());
+    h << "<tr><td class=\"t\">" << escape(it.key()) << "</td><td>" << p.num(z + "/start") << "</td><td>" << p.num(z + "/fit")
+      << "</td><td>" << p.num(q + "/start") << "</td><td>" << p.num(q + "/fit") << "</td><td>" << p.num(q + "/left_out")
       << "</td></tr>\n";
   }
   h << "</table>\n<h3>Cross-validation (" << p.str("/calibration/cross_validation/method") << ", each case left out)</h3>\n";

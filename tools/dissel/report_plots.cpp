@@ -434,24 +434,33 @@ void plot_timeseries(const std::string& title, const ManoeuvrePlotData& d, const
 
 void plot_inverse(const std::string& title, const InversePlotData& d, const fs::path& out) {
   std::ostringstream s;
-  s << header(out, 1400, 700);
+  s << header(out, 1500, 1000);
   block(s, "knots", {d.knot_time_s, d.rudder_deg, d.lo_deg, d.hi_deg});
   block(s, "ref", {d.reference_time_s, d.reference_deg});
   block(s, "given", {d.track_x_m, d.track_y_m});
   block(s, "sim", {d.sim_x_m, d.sim_y_m});
-  s << "set multiplot layout 1,2 title '" << gp_text(title) << "'\n"
-    << "set title 'rudder: recovered, 95 % band, reference'\nset xlabel 'time (s)'\nset ylabel 'rudder (deg)'\n"
+  block(s, "res", {d.residual_time_s, d.residual_m});
+  s << "set multiplot title '" << gp_text(title) << "'\n"
+    << "set size 1,0.45\nset origin 0,0.5\n"
+    << "set title 'rudder: recovered with its 95 % band" << (d.reference_time_s.empty() ? "" : ", and the reference") << "'\n"
+    << "set xlabel 'time (s)'\nset ylabel 'rudder (deg, + to starboard)'\n"
     << "plot $knots using 1:3:4 with filledcurves fc rgb '#c6dbef' title '95 % band (noise and smoothing bias, no model error)', "
     << "$knots using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'recovered'";
   if (!d.reference_time_s.empty()) s << ", $ref using 1:2 with lines dt 2 lw 2 lc rgb '#c00000' title 'reference'";
   const auto [size_cmd, to_scale] = track_aspect(d.sim_x_m.empty() ? d.track_x_m : d.sim_x_m,
                                                  d.sim_y_m.empty() ? d.track_y_m : d.sim_y_m);
-  s << "\nset title 'track: given fixes and re-simulated" << (to_scale ? "" : " (axes not to scale)") << "'\n"
+  s << "\nset size 0.5,0.48\nset origin 0,0\nset title 'track: given fixes and re-simulated" << (to_scale ? "" : " (axes not to scale)") << "'\n"
     << size_cmd
     << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
     << "plot $given using 1:2 with points pt 7 ps 0.4 lc rgb '#888888' title 'given fixes', "
     << "$sim using 1:2 with lines lw 2 lc rgb '#1f4e79' title 're-simulated'\n"
-    << "unset multiplot\n";
+    << "set size noratio\nset size 0.5,0.48\nset origin 0.5,0\nset title 'track residual: re-simulated minus given'\n"
+    << "set xlabel 'time (s)'\nset ylabel 'distance (m)'\n";
+  if (d.residual_time_s.empty())
+    s << "set label 1 'no residuals' at graph 0.5,0.5 center\nplot NaN notitle\n";
+  else
+    s << "plot $res using 1:2 with points pt 7 ps 0.5 lc rgb '#1f4e79' title '|residual| at each fix'\n";
+  s << "unset multiplot\n";
   run_gnuplot(s.str(), out);
 }
 

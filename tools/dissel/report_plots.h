@@ -79,12 +79,13 @@ void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const Zig
 // against time.
 void plot_timeseries(const std::string& title, const ManoeuvrePlotData& d, const std::filesystem::path& out);
 
-// An inverse case: the recovered rudder with its band against the reference, and the given
-// and re-simulated tracks.
+// An inverse case: the recovered rudder with its band against the reference, the given and
+// re-simulated tracks, and the track residual against time.
 struct InversePlotData {
   std::vector<double> knot_time_s, rudder_deg, lo_deg, hi_deg;
   std::vector<double> reference_time_s, reference_deg;  // empty without a reference
   std::vector<double> track_x_m, track_y_m, sim_x_m, sim_y_m;
+  std::vector<double> residual_time_s, residual_m;  // |re-simulated - given| at each fix
 };
 void plot_inverse(const std::string& title, const InversePlotData& d, const std::filesystem::path& out);
 
