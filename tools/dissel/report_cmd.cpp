@@ -544,7 +544,8 @@ ManoeuvreOutcome run_manoeuvre(const ReportManoeuvre& m, const SimulationModel& 
                        {"initial_turning_distance_m", opt(out.initial_turning_distance_m)}});
       j["warnings"] = z.warnings;
     }
-    const ManoeuvrePlotData pd = plot_data(run);
+    ManoeuvrePlotData pd = plot_data(run);
+    pd.measured = m.measured;
     if (pd.track.size() >= 2 && pd.track.back().time_s > run.execute_time_s) {
       const std::string title = m.label + (run.result.completed ? "" : " (diverged)");
       if (turning)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -308,19 +309,36 @@ void plot_turning(const std::string& title, const ManoeuvrePlotData& d, const Tu
       << "set label 4 'steady diameter " << lpp_text(*t->steady_diameter_m) << "' at " << cx << "," << cy
       << " center offset 0,0.8 font ',9' tc rgb '#e08000'\n";
   }
+  // Measured values of the case, as dashed green lines beside the predicted measures.
+  const auto measured = [&](const char* key) -> std::optional<double> {
+    const auto it = d.measured.find(key);
+    return it == d.measured.end() ? std::nullopt : std::optional<double>(it->second);
+  };
+  if (const auto a = measured("advance_m"))
+    s << "set arrow 7 from " << *a << ",graph 0 to " << *a << ",graph 1 nohead dt 2 lw 1.5 lc rgb '#2e7d32'\n"
+      << "set label 7 'measured advance " << lpp_text(*a) << "' at " << *a << ",graph 0.5 rotate by 90 center offset -1,0 font ',9' tc rgb '#2e7d32'\n";
+  if (const auto td = measured("tactical_diameter_m"))
+    s << "set arrow 8 from graph 0,first " << dir * *td << " to graph 1,first " << dir * *td << " nohead dt 2 lw 1.5 lc rgb '#2e7d32'\n"
+      << "set label 8 'measured tactical diameter " << lpp_text(*td) << "' at graph 0.98,first " << dir * *td
+      << " right offset 0," << (dir > 0 ? 1 : -1) << " font ',9' tc rgb '#2e7d32'\n";
   if (imo_limits) {
     s << "set arrow 5 from " << 4.5 * lpp << ",graph 0 to " << 4.5 * lpp << ",graph 1 nohead dt 3 lw 1.5 " << red << "\n"
       << "set label 5 'IMO advance limit 4.5 L' at " << 4.5 * lpp << ",graph 0.5 rotate by 90 center offset -1,0 font ',9' tc rgb '#c00000'\n"
       << "set arrow 6 from graph 0,first " << dir * 5.0 * lpp << " to graph 1,first " << dir * 5.0 * lpp << " nohead dt 3 lw 1.5 " << red << "\n"
       << "set label 6 'IMO tactical diameter limit 5 L' at graph 0.02,first " << dir * 5.0 * lpp << " left offset 0," << (dir > 0 ? -1 : 1)
       << " font ',9' tc rgb '#c00000'\n";
-    // Keep both limit lines in view.
-    double xmax = 4.5 * lpp, ymin = std::min(0.0, dir * 5.0 * lpp), ymax = std::max(0.0, dir * 5.0 * lpp);
-    for (std::size_t i = 0; i < xi.size(); ++i) xmax = std::max(xmax, xi[i]), ymin = std::min(ymin, eta[i]), ymax = std::max(ymax, eta[i]);
-    const double xmin = *std::min_element(xi.begin(), xi.end());
-    const double px = 0.05 * (xmax - xmin), py = 0.05 * (ymax - ymin);
-    s << "set xrange [" << xmin - px << ":" << xmax + px << "]\nset yrange [" << ymin - py << ":" << ymax + py << "]\n";
   }
+  // The ranges hold the track and every line drawn beside it (arrows do not autoscale).
+  double xmin = *std::min_element(xi.begin(), xi.end()), xmax = *std::max_element(xi.begin(), xi.end());
+  double ymin = std::min(0.0, *std::min_element(eta.begin(), eta.end())), ymax = std::max(0.0, *std::max_element(eta.begin(), eta.end()));
+  std::vector<double> xs, ys;
+  if (imo_limits) xs.push_back(4.5 * lpp), ys.push_back(dir * 5.0 * lpp);
+  if (const auto a = measured("advance_m")) xs.push_back(*a);
+  if (const auto td = measured("tactical_diameter_m")) ys.push_back(dir * *td);
+  for (double v : xs) xmin = std::min(xmin, v), xmax = std::max(xmax, v);
+  for (double v : ys) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
+  const double px = 0.05 * (xmax - xmin), py = 0.05 * (ymax - ymin);
+  s << "set xrange [" << xmin - px << ":" << xmax + px << "]\nset yrange [" << ymin - py << ":" << ymax + py << "]\n";
   s << "$exe << EOD\n0 0\nEOD\n"
     << "plot $trk using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'track', $exe using 1:2 with points pt 7 ps 1.5 "
     << red << " title 'execute'\n"
@@ -380,6 +398,17 @@ void plot_zigzag(const std::string& title, const ManoeuvrePlotData& d, const Zig
     for (std::size_t i = 0; i < z->overshoots_rad.size() && i < et.size() && i < 6; ++i)
       s << "set label " << 10 + i << " '" << ordinal[i] << " overshoot " << fixed(z->overshoots_rad[i] / kPlotDeg, 2) << " deg' at "
         << et[i] << "," << ev[i] << " center offset 0," << (ev[i] >= 0 ? 1.0 : -1.0) << " font ',9' tc rgb '#1f4e79'\n";
+  // Measured overshoots: the heading change they mean at the first and second extremum.
+  const char* measured_keys[2] = {"first_overshoot_deg", "second_overshoot_deg"};
+  for (int i = 0; i < 2; ++i) {
+    const auto it = d.measured.find(measured_keys[i]);
+    if (it == d.measured.end() || std::size_t(i) >= et.size()) continue;
+    const double level = (ev[std::size_t(i)] >= 0 ? 1.0 : -1.0) * (check_deg + it->second);
+    s << "set arrow " << 3 + i << " from " << et[std::size_t(i)] - 15 << "," << level << " to " << et[std::size_t(i)] + 15 << ","
+      << level << " nohead lw 2.5 lc rgb '#2e7d32'\n"
+      << "set label " << 20 + i << " 'measured " << fixed(it->second, 2) << " deg' at " << et[std::size_t(i)] + 16 << "," << level
+      << " left font ',9' tc rgb '#2e7d32'\n";
+  }
   s << "plot $ts using 1:2 with lines lw 2 lc rgb '#1f4e79' title 'heading change', "
     << "$ts using 1:3 with lines lw 2 lc rgb '#c00000' title 'rudder', "
     << "$ts using 1:4 with lines dt 3 lc rgb '#c00000' title 'rudder order', "

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,9 @@ struct ManoeuvrePlotData {
   std::vector<TrackSample> track;
   std::vector<double> order_deg;
   double execute_time_s = 0;
+  // Measured values of the case (the campaign's "measured" keys, e.g. advance_m,
+  // tactical_diameter_m, first_overshoot_deg), drawn beside the predicted ones.
+  std::map<std::string, double> measured;
 };
 // The turning circle: the track in the frame of the execute (along and across the approach
 // heading), with advance, transfer and tactical diameter drawn at the 90 and 180 degree
