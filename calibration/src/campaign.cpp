@@ -1279,8 +1279,10 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
     for (std::size_t k = 0; k < x.measurements.size(); ++k) {
       const Measurement& m = p.measurements[x.measurements[k]];
       const double pred = k < x.predicted.size() ? x.predicted[k] : kNan;
+      // E% only where |D| is at least kErrorPctUncertainties uncertainties (as for rms_error_pct).
+      const bool e_ok = std::abs(m.measured) >= kErrorPctUncertainties * m.uncertainty;
       ms.push_back({{"quantity", m.quantity}, {"measured", m.measured}, {"predicted", number_or_null(pred)},
-                    {"error_pct", number_or_null(error_pct(m.measured, pred))},
+                    {"error_pct", e_ok ? number_or_null(error_pct(m.measured, pred)) : nlohmann::json(nullptr)},
                     {"normalised_residual", number_or_null(m.weight * (pred - m.measured) / m.uncertainty)}});
     }
     nlohmann::json th = nlohmann::json::array(), off = nlohmann::json::array();

@@ -475,13 +475,16 @@ void calibration_section(std::ostringstream& h, const Page& p) {
   const Json& cv = p.at("/calibration/cross_validation/cases");
   if (cv.empty()) h << "<p class=\"na\">No cross-validation.</p>\n";
   else {
-    h << "<table><tr><th class=\"t\">left out</th><th class=\"t\">quantity</th><th>measured</th><th>predicted without it</th><th>E%</th></tr>\n";
+    h << "<p>E% only where |measured| is at least five uncertainties (a dash otherwise); the normalised residual "
+         "(S − D)/σ for every measurement.</p>\n<table><tr><th class=\"t\">left out</th><th class=\"t\">quantity</th>"
+         "<th>measured</th><th>predicted without it</th><th>E%</th><th>(S − D)/σ</th></tr>\n";
     for (std::size_t i = 0; i < cv.size(); ++i) {
       const std::string b = "/calibration/cross_validation/cases/" + std::to_string(i);
       for (std::size_t m = 0; m < cv[i].at("measurements").size(); ++m) {
         const std::string mb = b + "/measurements/" + std::to_string(m);
         h << "<tr><td class=\"t\">" << p.str(b + "/left_out") << "</td><td class=\"t\">" << p.str(mb + "/quantity") << "</td><td>"
-          << p.num(mb + "/measured") << "</td><td>" << p.num(mb + "/predicted") << "</td><td>" << p.num(mb + "/error_pct") << "</td></tr>\n";
+          << p.num(mb + "/measured") << "</td><td>" << p.num(mb + "/predicted") << "</td><td>" << p.num(mb + "/error_pct")
+          << "</td><td>" << p.num(mb + "/normalised_residual") << "</td></tr>\n";
       }
     }
     h << "</table>\n";
