@@ -628,6 +628,32 @@ TEST_F(ReportBadInput, RudderBeyondTheStop) {
                  {"campaign.json", "/inverse/0/synthetic/rudder_deg", "40 deg"});
 }
 
+// The PDF is a second output: a Chromium that fails to print leaves the report standing,
+// without report.pdf, and says so in its warnings (here a stand-in `chromium` that exits 3,
+// found first on the PATH).
+TEST_F(ReportBadInput, AChromiumThatFailsLeavesTheReportWithoutThePdfAndSaysSo) {
+  fs::create_directories(dir_ / "fakebin");
+  write_text(dir_ / "fakebin" / "chromium", "#!/bin/sh\nexit 3\n");
+  fs::permissions(dir_ / "fakebin" / "chromium", fs::perms::owner_all);
+  // The KVLCC2 on the MMG hull: no potential-flow precompute (this test also runs under the sanitizers).
+  const std::string kvlcc2 = (fs::path(DISSEL_SOURCE_DIR) / "data/ships/kvlcc2-l7.json").string();
+  write_text(dir_ / "campaign.json", R"({"name": "x", "ship": ")" + kvlcc2 +
+                                         R"(", "zigzag": [{"name": "z", "rudder_deg": 10, "check_deg": 10, "speed_m_s": 1.1725, "duration_s": 30}]})");
+  const Proc r = shell("cd " + quoted(dir_.string()) + " && PATH=" + quoted((dir_ / "fakebin").string()) + ":\"$PATH\" " +
+                           quoted(DISSEL_CLI_PATH) + " report campaign.json --out out",
+                       dir_ / "stderr.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "report.pdf"));
+  const Json j = Json::parse(read_text(dir_ / "out" / "report.json"));
+  bool said = false;
+  for (const auto& w : j.at("warnings")) said = said || w.get<std::string>().find("No report.pdf") != std::string::npos;
+  EXPECT_TRUE(said) << j.at("warnings").dump();
+  EXPECT_EQ(j.at("summary").at("warnings").back(), j.at("warnings").back());
+  EXPECT_NE(j.at("warnings").back().get<std::string>().find("exit status 3"), std::string::npos) << j.at("warnings").dump();
+  EXPECT_NE(read_text(dir_ / "out" / "report.html").find("No report.pdf"), std::string::npos);
+}
+
 TEST_F(ReportBadInput, UnknownMeasuredQuantity) {
   expect_refused(report(R"({"name": "x", "ship": ")" + ship() +
                         R"(", "turning": [{"name": "t", "rudder_deg": 35, "speed_kn": 18, "duration_s": 60,

@@ -187,7 +187,8 @@ std::string find_chromium() {
   return "";
 }
 
-void print_pdf(const std::string& chromium, const fs::path& html, const fs::path& pdf, const fs::path& work) {
+// Returns an empty string on success, else what went wrong (the PDF is then removed).
+std::string print_pdf(const std::string& chromium, const fs::path& html, const fs::path& pdf, const fs::path& work) {
   const fs::path profile = work / ".chromium-profile", log = work / ".chromium.log";
   const std::string cmd = "timeout 180 " + chromium + " --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
                           shell_quote(profile.string()) + " --no-pdf-header-footer --print-to-pdf=" + shell_quote(pdf.string()) +
@@ -196,9 +197,10 @@ void print_pdf(const std::string& chromium, const fs::path& html, const fs::path
   std::error_code ec;
   fs::remove_all(profile, ec);
   fs::remove(log, ec);
-  if (status != 0 || !fs::exists(pdf) || fs::file_size(pdf) == 0)
-    throw std::runtime_error("chromium could not print " + html.filename().string() + " to PDF (exit status " +
-                             std::to_string(status) + ")");
+  if (status == 0 && fs::exists(pdf, ec) && fs::file_size(pdf, ec) > 0) return "";
+  fs::remove(pdf, ec);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return "chromium could not print " + html.filename().string() + " to PDF (exit status " + std::to_string(code) + ")";
 }
 
 std::string utc_now() {
@@ -1160,10 +1162,23 @@ int run_report(const ReportOptions& o) {
       images["plots/" + e.path().filename().string()] = read_file(e.path().string());
   write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
   write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
-  if (!chromium.empty()) print_pdf(chromium, staging.dir() / "report.html", staging.dir() / "report.pdf", staging.dir());
+  bool pdf = !chromium.empty();
+  if (pdf) {
+    // The PDF is a second output: when Chromium fails, the report stands without it and says so.
+    const std::string failed = print_pdf(chromium, staging.dir() / "report.html", staging.dir() / "report.pdf", staging.dir());
+    if (!failed.empty()) {
+      pdf = false;
+      const std::string w = "No report.pdf: " + failed + ".";
+      report["warnings"].push_back(w);
+      report["summary"]["warnings"].push_back(w);
+      warnings.push_back(w);
+      write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
+      write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
+    }
+  }
   staging.commit();
   const std::string where = (staging.out() / "report.html").string();
-  std::cout << "Report of " << c.name << ": " << where << " (and report.json" << (chromium.empty() ? "" : ", report.pdf")
+  std::cout << "Report of " << c.name << ": " << where << " (and report.json" << (pdf ? ", report.pdf" : "")
             << ", plots/)\n";
   for (const auto& w : warnings) std::cout << "  warning: " << w.get<std::string>() << "\n";
   return 0;
