@@ -279,9 +279,24 @@ std::string pointer_of_constant(const std::string& name) {
 
 Json ship_json(const Ship& ship, const SimulationModel& model, const std::string& origin, const Json& constants,
                const std::string& hull_plot) {
-  const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, ship.mass_kg, ship.centre_of_gravity_m,
-                                           0.5 * ship.particulars.length_pp_m, ship.particulars.length_pp_m, ship.source_file);
-  const Hydrostatics& h = eq.hydrostatics;
+  Json equilibrium;
+  if (ship.hull.triangles.empty()) {
+    // An MMG ship given by its derivatives and particulars: no mesh to float.
+    equilibrium = {{"converged", false},
+                   {"message", "no hull mesh (hull model " + ship.forces.hull.model + "): no hydrostatics from geometry"}};
+  } else {
+    const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, ship.mass_kg, ship.centre_of_gravity_m,
+                                             0.5 * ship.particulars.length_pp_m, ship.particulars.length_pp_m, ship.source_file);
+    const Hydrostatics& h = eq.hydrostatics;
+    equilibrium = {{"converged", eq.summary.converged}, {"message", eq.summary.message}, {"draft_m", finite(eq.sinkage_draft_m)},
+                   {"heel_deg", finite(eq.heel_rad / kDeg)}, {"trim_deg", finite(eq.trim_rad / kDeg)},
+                   {"volume_m3", finite(h.volume_m3)}, {"displacement_t", finite(h.displacement_kg / 1000.0)},
+                   {"lcb_m", finite(h.centre_of_buoyancy_m.x())}, {"kb_m", finite(h.centre_of_buoyancy_m.z())},
+                   {"wetted_area_m2", finite(h.wetted_area_m2)}, {"waterplane_area_m2", finite(h.waterplane_area_m2)},
+                   {"lcf_m", finite(h.centre_of_flotation_m.x())}, {"bm_transverse_m", finite(h.bm_transverse_m)},
+                   {"km_transverse_m", finite(h.km_transverse_m)}, {"gm_transverse_m", finite(eq.gm_transverse_m)},
+                   {"gm_longitudinal_m", finite(eq.gm_longitudinal_m)}};
+  }
   Json rudders = Json::array(), props = Json::array();
   for (const auto& r : ship.rudders)
     rudders.push_back({{"name", r.name}, {"area_m2", r.area_m2}, {"max_angle_deg", r.max_angle_rad / kDeg},
@@ -300,19 +315,11 @@ Json ship_json(const Ship& ship, const SimulationModel& model, const std::string
             {"tcg_m", ship.centre_of_gravity_m.y()}, {"kg_m", ship.centre_of_gravity_m.z()},
             {"roll_gyradius_m", ship.radii_of_gyration_m.x()}, {"pitch_gyradius_m", ship.radii_of_gyration_m.y()},
             {"yaw_gyradius_m", ship.radii_of_gyration_m.z()}}},
-          {"equilibrium",
-           {{"converged", eq.summary.converged}, {"message", eq.summary.message}, {"draft_m", finite(eq.sinkage_draft_m)},
-            {"heel_deg", finite(eq.heel_rad / kDeg)}, {"trim_deg", finite(eq.trim_rad / kDeg)},
-            {"volume_m3", finite(h.volume_m3)}, {"displacement_t", finite(h.displacement_kg / 1000.0)},
-            {"lcb_m", finite(h.centre_of_buoyancy_m.x())}, {"kb_m", finite(h.centre_of_buoyancy_m.z())},
-            {"wetted_area_m2", finite(h.wetted_area_m2)}, {"waterplane_area_m2", finite(h.waterplane_area_m2)},
-            {"lcf_m", finite(h.centre_of_flotation_m.x())}, {"bm_transverse_m", finite(h.bm_transverse_m)},
-            {"km_transverse_m", finite(h.km_transverse_m)}, {"gm_transverse_m", finite(eq.gm_transverse_m)},
-            {"gm_longitudinal_m", finite(eq.gm_longitudinal_m)}}},
+          {"equilibrium", equilibrium},
           {"rudders", rudders},
           {"propellers", props},
           {"hull",
-           {{"source", ship.hull_source.path.empty() ? std::string("generated") : ship.hull_source.path},
+           {{"source", ship.hull.triangles.empty() ? std::string("none") : ship.hull_source.path.empty() ? std::string("generated") : ship.hull_source.path},
             {"vertices", ship.hull.vertices.size()}, {"triangles", ship.hull.triangles.size()}, {"plot", hull_plot}}},
           {"constants", constants},
           {"notes", ship.notes}};
@@ -1063,8 +1070,11 @@ int run_report(const ReportOptions& o) {
     const Json file_json = Json::parse(read_file(ship_path));
     const Json overridden = cal ? cal->ship_json : file_json;
     const Json constants = constants_table(*ship, file_json, overridden, fitted, ship_path, c.calibration_file);
-    plot_hull(*ship, staging.dir() / "plots/hull.png");
-    ship_section = ship_json(*ship, model, origin, constants, "plots/hull.png");
+    // A ship without a hull mesh (an MMG ship given by its derivatives) has no hull picture.
+    const bool mesh = !ship->hull.triangles.empty();
+    if (mesh) plot_hull(*ship, staging.dir() / "plots/hull.png");
+    ship_section = ship_json(*ship, model, origin, constants, mesh ? "plots/hull.png" : "");
+    if (!mesh) ship_section["hull"]["plot"] = nullptr;
     ship_section["file"] = ship_path;
   });
 
