@@ -368,7 +368,17 @@ TEST_F(ReportTest, SmallCampaignWritesTheReport) {
   EXPECT_TRUE(at(r, "/inverse/0/initial_rudder_deg").is_null());
   // Calibration: fitted constant, intervals, correlation, cross-validation.
   EXPECT_EQ(at(r, "/calibration/constants/0/name"), "k_s");
-  EXPECT_EQ(at(r, "/calibration/correlation").size(), 1u);
+  EXPECT_EQ(at(r, "/calibration/correlation").size(), 2u);
+  // The constant with no effect on the data (rudder_blocking.c1: captive runs have no yaw
+  // rate) is not "fitted" anywhere: not in the calibration, the summary or the ship's table.
+  ASSERT_EQ(at(r, "/calibration/constants/1/name"), "rudder_blocking.c1");
+  EXPECT_TRUE(at(r, "/calibration/constants/1/no_effect").get<bool>());
+  EXPECT_EQ(at(r, "/summary/constants/1/determination").get<std::string>().rfind("not determined", 0), 0u);
+  for (const auto& k : at(r, "/ship/constants"))
+    if (k.at("name") == "/model_constants/rudder_blocking/c/0") {
+      EXPECT_EQ(k.at("source").get<std::string>().find("fitted"), std::string::npos) << k.dump();
+      EXPECT_NE(k.at("source").get<std::string>().find("no effect"), std::string::npos) << k.dump();
+    }
   EXPECT_FALSE(at(r, "/calibration/cross_validation/cases").empty());
   // Reproducibility: version, commit, the command line, a SHA-256 of every input.
   EXPECT_EQ(at(r, "/reproducibility/version"), "0.1.0");

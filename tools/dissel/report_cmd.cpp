@@ -231,7 +231,8 @@ std::string unit_of_key(const std::string& key) {
 
 // The numbers under /model_constants and /forces of the ship, with where each came from.
 Json constants_table(const Ship& ship, const Json& file_json, const Json& overridden_json,
-                     const std::vector<std::pair<std::string, double>>& fitted, const std::string& ship_file,
+                     const std::vector<std::pair<std::string, double>>& fitted,
+                     const std::vector<std::pair<std::string, double>>& no_effect, const std::string& ship_file,
                      const std::string& calibration_file) {
   const Json full = Json::parse(ship_to_json(ship));
   Json rows = Json::array();
@@ -248,8 +249,11 @@ Json constants_table(const Ship& ship, const Json& file_json, const Json& overri
       std::string source;
       const auto f = std::find_if(fitted.begin(), fitted.end(), [&](const auto& x) { return x.first == ptr; });
       const Json::json_pointer jp(ptr);
+      const auto ne = std::find_if(no_effect.begin(), no_effect.end(), [&](const auto& x) { return x.first == ptr; });
       if (f != fitted.end())
         source = "fitted by the calibration " + calibration_file;
+      else if (ne != no_effect.end())
+        source = "named by the calibration " + calibration_file + ", which found it has no effect on the data: kept at its start";
       else if (overridden_json.contains(jp) && (!file_json.contains(jp) || file_json.at(jp) != overridden_json.at(jp)))
         source = "ship_overrides of the calibration " + calibration_file;
       else if (file_json.contains(jp))
@@ -1027,7 +1031,7 @@ int run_report(const ReportOptions& o) {
 
   // 1. The ship: calibrated, or as given.
   Json calibration_json = nullptr;
-  std::vector<std::pair<std::string, double>> fitted;
+  std::vector<std::pair<std::string, double>> fitted, no_effect;
   std::optional<Ship> ship;
   std::string origin;
   if (cal) {
@@ -1043,11 +1047,14 @@ int run_report(const ReportOptions& o) {
         // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
         const std::vector<double> theta = calibration::calibrated_theta(r);
         ship = calibration::calibrated_ship(*cal, r, "dissel report (calibration " + c.calibration_file + ")", "report.json (/calibration)");
-        for (std::size_t k = 0; k < r.constants.size(); ++k) fitted.emplace_back(pointer_of_constant(r.constants[k].name), theta[k]);
+        // A constant with no effect on the data is not "fitted": it keeps its start, and says so.
+        for (std::size_t k = 0; k < r.constants.size(); ++k)
+          (r.constants[k].no_effect ? no_effect : fitted).emplace_back(pointer_of_constant(r.constants[k].name), theta[k]);
         // Also every number the fit changed, whatever its constant's name.
         const Json before = Json::parse(ship_to_json(cal->ship)).flatten(), after = Json::parse(ship_to_json(*ship)).flatten();
         for (auto it = after.begin(); it != after.end(); ++it)
-          if (it.value().is_number() && (!before.contains(it.key()) || before[it.key()] != it.value()))
+          if (it.value().is_number() && (!before.contains(it.key()) || before[it.key()] != it.value()) &&
+              std::none_of(no_effect.begin(), no_effect.end(), [&](const auto& x) { return x.first == it.key(); }))
             fitted.emplace_back(it.key(), it.value().get<double>());
         origin = "fitted by the calibration " + c.calibration_file;
         write_file_atomic((staging.dir() / "ship-calibrated.json").string(), ship_to_json(*ship, staging.out()) + "\n");
@@ -1069,7 +1076,7 @@ int run_report(const ReportOptions& o) {
     const std::string ship_path = cal ? cal->ship_path : c.ship_file;
     const Json file_json = Json::parse(read_file(ship_path));
     const Json overridden = cal ? cal->ship_json : file_json;
-    const Json constants = constants_table(*ship, file_json, overridden, fitted, ship_path, c.calibration_file);
+    const Json constants = constants_table(*ship, file_json, overridden, fitted, no_effect, ship_path, c.calibration_file);
     // A ship without a hull mesh (an MMG ship given by its derivatives) has no hull picture.
     const bool mesh = !ship->hull.triangles.empty();
     if (mesh) plot_hull(*ship, staging.dir() / "plots/hull.png");
