@@ -1230,10 +1230,9 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["evaluations"] = {{"model", r.evaluations}, {"from_checkpoint", r.cached_evaluations}, {"failed", r.failed_evaluations},
                       {"wall_time_s", r.wall_time_s}};
   // Per quantity, before and after: the RMS of E% over the measurements whose |D| is at least
-  // kErrorPctUncertainties times their uncertainty (E% of a value near zero says nothing: a
+  // kErrorPctMinUncertainties times their uncertainty (E% of a value near zero says nothing: a
   // yaw moment of 1 % of the range "worsened" the RMS from 56 to 99 %), and the RMS of the
   // normalised residual (S - D)/sigma over all of them, which stays meaningful near zero.
-  constexpr double kErrorPctUncertainties = 5.0;
   using Sums = std::map<std::string, std::pair<double, int>>;
   Sums before, after, z_before, z_after;
   std::map<std::string, int> left_out;
@@ -1245,7 +1244,7 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   for (std::size_t i = 0; i < p.measurements.size(); ++i) {
     const Measurement& m = p.measurements[i];
     const std::string key = m.dataset + "/" + m.quantity.substr(0, m.quantity.find('@'));
-    const bool e_ok = std::abs(m.measured) >= kErrorPctUncertainties * m.uncertainty;
+    const bool e_ok = std::abs(m.measured) >= kErrorPctMinUncertainties * m.uncertainty;
     if (!e_ok) ++left_out[key];
     if (r.start_prediction.values.size() == p.measurements.size()) {
       const double sv = r.start_prediction.values[i];
@@ -1279,8 +1278,8 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
     for (std::size_t k = 0; k < x.measurements.size(); ++k) {
       const Measurement& m = p.measurements[x.measurements[k]];
       const double pred = k < x.predicted.size() ? x.predicted[k] : kNan;
-      // E% only where |D| is at least kErrorPctUncertainties uncertainties (as for rms_error_pct).
-      const bool e_ok = std::abs(m.measured) >= kErrorPctUncertainties * m.uncertainty;
+      // E% only where |D| is at least kErrorPctMinUncertainties uncertainties (as for rms_error_pct).
+      const bool e_ok = std::abs(m.measured) >= kErrorPctMinUncertainties * m.uncertainty;
       ms.push_back({{"quantity", m.quantity}, {"measured", m.measured}, {"predicted", number_or_null(pred)},
                     {"error_pct", e_ok ? number_or_null(error_pct(m.measured, pred)) : nlohmann::json(nullptr)},
                     {"normalised_residual", number_or_null(m.weight * (pred - m.measured) / m.uncertainty)}});

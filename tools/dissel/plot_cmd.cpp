@@ -86,6 +86,16 @@ ManoeuvrePlotData read_timeseries(const fs::path& path) {
   return d;
 }
 
+// The named columns of a CSV file, each into its vector (InputError for a missing column or
+// a cell that is not a finite number, naming the file, line and column).
+void read_columns(const fs::path& file, std::initializer_list<std::pair<const char*, std::vector<double>*>> columns) {
+  const CsvTable t = read_csv(file.string());
+  for (const auto& [name, into] : columns) {
+    const int col = t.column(name);
+    for (std::size_t i = 0; i < t.rows.size(); ++i) into->push_back(t.number(i, col));
+  }
+}
+
 // One figure to draw, once everything has been read.
 struct Figure {
   std::string file;  // name in the output folder
@@ -189,31 +199,11 @@ std::vector<Figure> inverse_figures(const fs::path& dir) {
   for (const fs::path& f : {track, residuals})
     if (!fs::exists(f)) throw InputError(f.string(), "", "the file dissel invert writes beside rudder.csv", "no such file");
   auto d = std::make_shared<InversePlotData>();
-  {
-    const CsvTable t = read_csv(rudder.string());
-    const int time = t.column("time_s"), value = t.column("rudder_deg"), lo = t.column("rudder_lo_deg"), hi = t.column("rudder_hi_deg");
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      d->knot_time_s.push_back(t.number(i, time));
-      d->rudder_deg.push_back(t.number(i, value));
-      d->lo_deg.push_back(t.number(i, lo));
-      d->hi_deg.push_back(t.number(i, hi));
-    }
-  }
-  {
-    const CsvTable t = read_csv(track.string());
-    const int x = t.column("x_m"), y = t.column("y_m");
-    for (std::size_t i = 0; i < t.rows.size(); ++i) d->sim_x_m.push_back(t.number(i, x)), d->sim_y_m.push_back(t.number(i, y));
-  }
-  {
-    const CsvTable t = read_csv(residuals.string());
-    const int time = t.column("time_s"), x = t.column("x_m"), y = t.column("y_m"), res = t.column("residual_m");
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      d->track_x_m.push_back(t.number(i, x));
-      d->track_y_m.push_back(t.number(i, y));
-      d->residual_time_s.push_back(t.number(i, time));
-      d->residual_m.push_back(t.number(i, res));
-    }
-  }
+  read_columns(rudder, {{"time_s", &d->knot_time_s}, {"rudder_deg", &d->rudder_deg}, {"rudder_lo_deg", &d->lo_deg},
+                        {"rudder_hi_deg", &d->hi_deg}});
+  read_columns(track, {{"x_m", &d->sim_x_m}, {"y_m", &d->sim_y_m}});
+  read_columns(residuals, {{"time_s", &d->residual_time_s}, {"x_m", &d->track_x_m}, {"y_m", &d->track_y_m},
+                           {"residual_m", &d->residual_m}});
   if (d->knot_time_s.empty()) throw InputError(rudder.string(), "", "at least one knot", "none");
   figures.push_back({"inverse.png", [d, dir](const fs::path& out) { plot_inverse("dissel invert: " + dir.string(), *d, out); }});
   return figures;

@@ -282,7 +282,7 @@ std::string pointer_of_constant(const std::string& name) {
 }
 
 Json ship_json(const Ship& ship, const SimulationModel& model, const std::string& origin, const Json& constants,
-               const std::string& hull_plot) {
+               const Json& hull_plot) {
   Json equilibrium;
   if (ship.hull.triangles.empty()) {
     // An MMG ship given by its derivatives and particulars: no mesh to float.
@@ -338,9 +338,10 @@ struct CaptiveData {
 // How far the prediction is from a measurement, in terms that stay meaningful near zero: the
 // error normalised by the component's range over the data set's runs (in percent), beside
 // E% = (D - S)/D, which is given only where |D| is at least kErrorPctFloorFactor times the
-// component's uncertainty floor. A component the data cannot compare with the model (the
-// surge, when the tests' propeller rate is not given) has neither, and says why.
-constexpr double kErrorPctFloorFactor = 5.0;
+// component's uncertainty floor (the calibration's rule). A component the data cannot compare
+// with the model (the surge, when the tests' propeller rate is not given) has neither, and
+// says why.
+constexpr double kErrorPctFloorFactor = calibration::kErrorPctMinUncertainties;
 
 Json run_captive(const CaptiveData& d, const SimulationModel& model, const fs::path& staging, std::size_t index) {
   const std::string tag = std::to_string(index);
@@ -458,27 +459,16 @@ struct ManoeuvreOutcome {
   std::optional<double> initial_turning_distance_m;
 };
 
-// The samples of a run for its figure, up to where it diverged if it did.
-ManoeuvrePlotData plot_data(const ManoeuvreRun& run) {
+// The samples of a run for its figure (`track`: track_samples of the run), up to where it
+// diverged if it did.
+ManoeuvrePlotData plot_data(const ManoeuvreRun& run, const std::vector<TrackSample>& track) {
   ManoeuvrePlotData d;
   d.execute_time_s = run.execute_time_s;
   for (const auto& rec : run.result.records) {
-    const auto& x = rec.state;
-    if (!x.allFinite() || !std::isfinite(rec.rudder_order_rad)) break;  // a diverged run: plot up to there
-    TrackSample t;
-    t.time_s = rec.time_s;
-    t.x_m = x(kX);
-    t.y_m = x(kY);
-    t.heading_rad = x(kYaw);
-    t.drift_rad = std::atan2(x(kV), x(kU));
-    t.roll_rad = x(kRoll);
-    t.u_m_s = x(kU);
-    t.v_m_s = x(kV);
-    t.yaw_rate_rad_s = x(kR);
-    t.rudder_rad = x(kRudder);
-    d.track.push_back(t);
+    if (!rec.state.allFinite() || !std::isfinite(rec.rudder_order_rad)) break;  // a diverged run: plot up to there
     d.order_deg.push_back(rec.rudder_order_rad / kDeg);
   }
+  d.track.assign(track.begin(), track.begin() + std::ptrdiff_t(std::min(d.order_deg.size(), track.size())));
   return d;
 }
 
@@ -557,7 +547,7 @@ ManoeuvreOutcome run_manoeuvre(const ReportManoeuvre& m, const SimulationModel& 
                        {"initial_turning_distance_m", opt(out.initial_turning_distance_m)}});
       j["warnings"] = z.warnings;
     }
-    ManoeuvrePlotData pd = plot_data(run);
+    ManoeuvrePlotData pd = plot_data(run, track);
     pd.measured = m.measured;
     if (pd.track.size() >= 2 && pd.track.back().time_s > run.execute_time_s) {
       const std::string title = m.label + (run.result.completed ? "" : " (diverged)");
@@ -1080,8 +1070,7 @@ int run_report(const ReportOptions& o) {
     // A ship without a hull mesh (an MMG ship given by its derivatives) has no hull picture.
     const bool mesh = !ship->hull.triangles.empty();
     if (mesh) plot_hull(*ship, staging.dir() / "plots/hull.png");
-    ship_section = ship_json(*ship, model, origin, constants, mesh ? "plots/hull.png" : "");
-    if (!mesh) ship_section["hull"]["plot"] = nullptr;
+    ship_section = ship_json(*ship, model, origin, constants, mesh ? Json("plots/hull.png") : Json(nullptr));
     ship_section["file"] = ship_path;
   });
 
@@ -1118,67 +1107,58 @@ int run_report(const ReportOptions& o) {
     inverse_json.push_back(j);
   }
 
+  // Paths relative to the working directory (recorded beside them), so that a report handed
+  // on names its inputs as the command line did, not by this machine's folders.
+  std::string cwd;
+  {
+    std::error_code ec;
+    cwd = fs::current_path(ec).string();
+  }
+  const auto rel = relative_path_map(inputs, cwd);
   Json report;
   progress.step("report: checksums, report.json, report.html", false, [&]() {
-    std::string cwd;
-    {
-      std::error_code ec;
-      cwd = fs::current_path(ec).string();
-    }
-    // Paths relative to the working directory (recorded beside them), so that a report
-    // handed on names its inputs as the command line did, not by this machine's folders.
     Json files = Json::array();
     for (const auto& f : inputs) {
-      const fs::path rel = cwd.empty() ? fs::path() : fs::path(f).lexically_relative(cwd);
-      const std::string shown = rel.empty() ? f : rel.generic_string();
-      files.push_back({{"path", shown}, {"bytes", fs::file_size(f)}, {"sha256", sha256_of(f)}});
+      const fs::path shown = cwd.empty() ? fs::path() : fs::path(f).lexically_relative(cwd);
+      files.push_back({{"path", shown.empty() ? f : shown.generic_string()}, {"bytes", fs::file_size(f)}, {"sha256", sha256_of(f)}});
     }
-    const auto rel = relative_path_map(inputs, cwd);
-    Json summary = summary_json(c, ship_section, captive_json, manoeuvres_json, imo, inverse_json, calibration_json, warnings);
-    Json body = {{"warnings", warnings}, {"ship", ship_section}, {"captive", captive_json}, {"manoeuvres", manoeuvres_json},
-                 {"imo", imo}, {"inverse", inverse_json}, {"calibration", calibration_json}, {"summary", summary}};
-    relativise_paths(body, rel);
-    Json campaign_file = c.source;
-    relativise_paths(campaign_file, rel);
     report = {{"format", "dissel report 1"},
               {"title", c.name},
-              {"campaign_file", campaign_file},
+              {"campaign_file", c.source},
               {"notes", c.notes},
-              {"warnings", body["warnings"]},
-              {"summary", body["summary"]},
-              {"ship", body["ship"]},
-              {"captive", body["captive"]},
-              {"manoeuvres", body["manoeuvres"]},
-              {"imo", body["imo"]},
-              {"inverse", body["inverse"]},
-              {"calibration", body["calibration"]},
-              {"reproducibility",
-               {{"toolkit", "dissel"},
-                {"version", DISSEL_VERSION},
-                {"git_commit", DISSEL_GIT_COMMIT},
-                {"git_tree", DISSEL_GIT_TREE},
-                {"command_line", g_command_line},
-                {"working_directory", cwd},
-                {"started_utc", started},
-                {"gnuplot", gnuplot_version()},
-                {"checksum", "SHA-256 (sha256sum)"},
-                {"inputs", files}}}};
+              {"warnings", warnings},
+              {"summary", summary_json(c, ship_section, captive_json, manoeuvres_json, imo, inverse_json, calibration_json, warnings)},
+              {"ship", ship_section},
+              {"captive", captive_json},
+              {"manoeuvres", manoeuvres_json},
+              {"imo", imo},
+              {"inverse", inverse_json},
+              {"calibration", calibration_json}};
+    relativise_paths(report, rel);  // everything but the reproducibility record, added below
+    report["reproducibility"] = {{"toolkit", "dissel"},
+                                 {"version", DISSEL_VERSION},
+                                 {"git_commit", DISSEL_GIT_COMMIT},
+                                 {"git_tree", DISSEL_GIT_TREE},
+                                 {"command_line", g_command_line},
+                                 {"working_directory", cwd},
+                                 {"started_utc", started},
+                                 {"gnuplot", gnuplot_version()},
+                                 {"checksum", "SHA-256 (sha256sum)"},
+                                 {"inputs", files}};
   });
   Json steps = progress.steps();
-  {
-    // The step labels name the campaign's files as the rest of the report does.
-    std::error_code ec;
-    const std::string cwd = fs::current_path(ec).string();
-    if (!ec) relativise_paths(steps, relative_path_map(inputs, cwd));
-  }
+  relativise_paths(steps, rel);  // the step labels name the campaign's files as the rest does
   report["reproducibility"]["steps"] = steps;
   report["reproducibility"]["run_time_s"] = std::round(std::chrono::duration<double>(Clock::now() - t_start).count() * 100.0) / 100.0;
   std::map<std::string, std::string> images;
   for (const auto& e : fs::recursive_directory_iterator(staging.dir() / "plots"))
     if (e.is_regular_file() && e.path().extension() == ".png")
       images["plots/" + e.path().filename().string()] = read_file(e.path().string());
-  write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
-  write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
+  auto write_page = [&]() {
+    write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
+    write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
+  };
+  write_page();
   bool pdf = !chromium.empty();
   if (pdf) {
     // The PDF is a second output: when Chromium fails, the report stands without it and says so.
@@ -1189,8 +1169,7 @@ int run_report(const ReportOptions& o) {
       report["warnings"].push_back(w);
       report["summary"]["warnings"].push_back(w);
       warnings.push_back(w);
-      write_file_atomic((staging.dir() / "report.json").string(), report.dump(2) + "\n");
-      write_file_atomic((staging.dir() / "report.html").string(), render_report_html(report, images));
+      write_page();
     }
   }
   staging.commit();

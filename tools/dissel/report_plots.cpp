@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "dissel/core/interpolation.h"
 #include "dissel/io/atomic_file.h"
 
 namespace dissel::cli {
@@ -151,21 +152,23 @@ std::string fixed(double v, int decimals) {
   return s.str();
 }
 
-// Linear interpolation of the track at time t (clamped to the record).
+// The track at time t, linear between its samples (core/interpolation.h's segment), held at
+// its ends.
 TrackSample sample_at(const std::vector<TrackSample>& s, double t) {
   if (t <= s.front().time_s) return s.front();
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    if (s[i].time_s < t) continue;
-    const double f = (t - s[i - 1].time_s) / (s[i].time_s - s[i - 1].time_s);
-    TrackSample r = s[i - 1];
-    r.time_s = t;
-    r.x_m += f * (s[i].x_m - s[i - 1].x_m);
-    r.y_m += f * (s[i].y_m - s[i - 1].y_m);
-    r.heading_rad += f * (s[i].heading_rad - s[i - 1].heading_rad);
-    r.roll_rad += f * (s[i].roll_rad - s[i - 1].roll_rad);
-    return r;
-  }
-  return s.back();
+  if (t >= s.back().time_s) return s.back();
+  std::vector<double> times;
+  for (const TrackSample& x : s) times.push_back(x.time_s);
+  const std::size_t i = table_segment(times, t);
+  const TrackSample &a = s[i - 1], &b = s[i];
+  const double f = (t - a.time_s) / (b.time_s - a.time_s);
+  TrackSample r = a;
+  r.time_s = t;
+  r.x_m += f * (b.x_m - a.x_m);
+  r.y_m += f * (b.y_m - a.y_m);
+  r.heading_rad += f * (b.heading_rad - a.heading_rad);
+  r.roll_rad += f * (b.roll_rad - a.roll_rad);
+  return r;
 }
 
 }  // namespace

@@ -129,6 +129,11 @@ Ship ship_with_constants(const Campaign& campaign, const std::vector<double>& th
 Ship calibrated_ship(const Campaign& campaign, const FitResult& result, const std::string& made_by,
                      const std::string& summary_file);
 
+// E% = (D - S)/D is given only where |D| is at least this many uncertainties: near zero it
+// says nothing (summary_json's rms_error_pct and cross-validation; dissel report's captive
+// comparison, against the data set's uncertainty floor).
+inline constexpr double kErrorPctMinUncertainties = 5.0;
+
 // The outputs of `dissel calibrate`.
 nlohmann::json summary_json(const Campaign& campaign, const Problem& problem, const FitResult& result);
 
