@@ -12,6 +12,10 @@ option(DISSEL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DISSEL_BUILD_TESTS "Build the test suite" ON)
 option(DISSEL_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(DISSEL_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+# The command-line program and the tests that run it as a process (cli_test, report_test).
+# scripts/test.sh's sanitizer stage turns it off: there the sanitizers check the libraries,
+# their readers and solvers, which the other tests drive directly (docs/performance.md).
+option(DISSEL_BUILD_CLI "Build the dissel command-line program" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -67,7 +71,9 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(calibration)
-add_subdirectory(tools)
+if(DISSEL_BUILD_CLI)
+  add_subdirectory(tools)
+endif()
 
 if(DISSEL_BUILD_TESTS)
   enable_testing()
@@ -96,4 +102,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/disselConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/disselConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/disselConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
-install(TARGETS dissel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(DISSEL_BUILD_CLI)
+  install(TARGETS dissel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each one for a
-# fixed time on a scratch copy of its seed corpus, so the repository is never modified.
+# fixed time (JOBS targets side by side) on a scratch copy of its seed corpus, so the
+# repository is never modified.
 # Exits non-zero if any target crashes, and prints where the crashing input was saved.
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]
@@ -45,35 +46,48 @@ CXX="${CXX:-clang++}" cmake -S "$repo" -B "$build" -DDISSEL_BUILD_FUZZERS=ON \
 cmake --build "$build" -j "${JOBS:-2}" --target "${targets[@]/#/fuzz_}"
 
 scratch="$(mktemp -d "${TMPDIR:-/tmp}/dissel-fuzz.XXXXXX")"
-failed=()
-for t in "${targets[@]}"; do
-  corpus="$scratch/corpus/$t"
-  artifacts="$scratch/artifacts/$t"
+# One target: seeds and past regressions start the run, new inputs go to the scratch corpus.
+# Its report goes to $scratch/$t.report, its exit code to $scratch/$t.rc.
+run_target() {
+  local t="$1"
+  local corpus="$scratch/corpus/$t" artifacts="$scratch/artifacts/$t" log="$scratch/$t.log" report="$scratch/$t.report"
   mkdir -p "$corpus" "$artifacts"
-  # Seeds and past regressions both start the run; new inputs go to the scratch corpus.
   for seeds in "$fuzz_dir/corpus/$t" "$fuzz_dir/regressions/$t"; do
     if [[ -d "$seeds" ]]; then cp -R "$seeds/." "$corpus/"; fi
   done
-  dict=()
+  local dict=()
   [[ -f "$fuzz_dir/dict/$t.dict" ]] && dict=("-dict=$fuzz_dir/dict/$t.dict")
-  log="$scratch/$t.log"
-  echo "== fuzz_$t for ${seconds}s (log: $log)"
-  set +e
+  echo "== fuzz_$t for ${seconds}s (log: $log)" >"$report"
+  local rc=0
   "$build/bin/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 \
-    -timeout=10 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1
-  rc=$?
-  set -e
+    -timeout=10 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1 || rc=$?
   if [[ $rc -ne 0 ]]; then
-    failed+=("$t")
-    echo "!! fuzz_$t failed (exit $rc); last lines of the log:"
-    tail -n 40 "$log" | sed 's/^/   /'
-    echo "!! crashing input(s) saved in $artifacts:"
-    ls -1 "$artifacts" | sed "s|^|   $artifacts/|"
-    echo "!! reproduce with: $build/bin/fuzz_$t <input>"
+    {
+      echo "!! fuzz_$t failed (exit $rc); last lines of the log:"
+      tail -n 40 "$log" | sed 's/^/   /'
+      echo "!! crashing input(s) saved in $artifacts:"
+      ls -1 "$artifacts" | sed "s|^|   $artifacts/|"
+      echo "!! reproduce with: $build/bin/fuzz_$t <input>"
+    } >>"$report"
   else
-    grep -E '^(stat::number_of_executed_units|stat::peak_rss_mb)' "$log" | sed 's/^/   /' || true
-    echo "   corpus now $(ls -1 "$corpus" | wc -l) inputs"
+    { grep -E '^(stat::number_of_executed_units|stat::peak_rss_mb)' "$log" | sed 's/^/   /' || true
+      echo "   corpus now $(ls -1 "$corpus" | wc -l) inputs"; } >>"$report"
   fi
+  echo "$rc" >"$scratch/$t.rc"
+}
+# The targets run side by side, JOBS at a time (each fuzzer is one process on one core); the
+# reports are printed in the targets' order.
+running=0
+for t in "${targets[@]}"; do
+  run_target "$t" &
+  running=$((running + 1))
+  if [[ $running -ge "${JOBS:-2}" ]]; then wait -n || true; running=$((running - 1)); fi
+done
+wait
+failed=()
+for t in "${targets[@]}"; do
+  cat "$scratch/$t.report"
+  [[ "$(cat "$scratch/$t.rc" 2>/dev/null)" == 0 ]] || failed+=("$t")
 done
 
 if [[ ${#failed[@]} -gt 0 ]]; then

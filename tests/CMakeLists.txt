@@ -2,6 +2,10 @@
 include(GoogleTest)
 file(GLOB_RECURSE DISSEL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER DISSEL_TEST_SOURCES EXCLUDE REGEX "/fuzz/|/bench/")
+# The CLI and report tests run the dissel program: built with it only.
+if(NOT TARGET dissel_cli)
+  list(FILTER DISSEL_TEST_SOURCES EXCLUDE REGEX "/cli/cli_test\\.cpp$|/report/report_test\\.cpp$")
+endif()
 add_library(dissel_test_support INTERFACE)
 target_compile_definitions(dissel_test_support INTERFACE
   DISSEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

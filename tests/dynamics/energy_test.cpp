@@ -7,7 +7,10 @@
 // At forward speed, with the declared heave and pitch damping at zero and the computed wave
 // radiation damping (forces.radiation_damping) in its place, the heave and roll swings of a
 // straight run and of a 20 deg turn at 18 kn do not grow over 600 s (docs/forward-model.md;
-// before, the heave swing grew from 0.34 m to 3.9 m in the turn).
+// before, the heave swing grew from 0.34 m to 3.9 m in the turn). And the shipped
+// (calibrated) 5514 in 35 deg turns at 24 and 30 kn settles to a steady heel: before the steady
+// Kirchhoff terms were kept to the double body's rigid motions (surge, sway, yaw), it rolled
+// in a limit cycle there, 12 deg and 29 deg of swing over the last 100 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +127,29 @@ TEST(Energy, Flow5514AtSpeedHeaveAndRollSwingsDoNotGrowWithoutDeclaredVerticalDa
     // And the late swing is that of a settled run, not of a slow oscillation.
     EXPECT_LT(heave_late, 0.01) << rudder_deg << " deg rudder";
     EXPECT_LT(roll_late, 0.1) << rudder_deg << " deg rudder";
+  }
+}
+
+TEST(Energy, Flow5514SettlesToASteadyHeelIn35DegreeTurnsAt24And30Knots) {
+  const Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
+  const SimulationModel m = build_simulation_model(ship);
+  for (double knots : {24.0, 30.0}) {
+    ManoeuvreSetup setup;
+    setup.approach_speed_m_s = knots * 1852.0 / 3600.0;
+    setup.duration_s = 590.0;
+    setup.output_interval_s = 0.5;
+    setup.integrator.time_step_s = 0.1;
+    const ManoeuvreRun run = run_turning(m, m.parameters, setup, 35.0 * kDeg);
+    ASSERT_TRUE(run.result.completed) << run.result.message;
+    const double end = run.result.records.back().time_s;
+    const double roll_late = swing(run.result, kRoll, end - 100, end) / kDeg;
+    const double heel = std::abs(run.result.records.back().state(kRoll)) / kDeg;
+    std::cout << knots << " kn, 35 deg rudder: roll swing " << roll_late << " deg over the last 100 s, heel "
+              << heel << " deg\n";
+    EXPECT_LT(roll_late, 0.5) << knots << " kn";  // the criterion of a steady heel
+    // A turn at speed heels outward by degrees (the rudder's and the hull's side forces act
+    // below G; docs/forward-model.md), not by nothing.
+    EXPECT_GT(heel, 3.0) << knots << " kn";
   }
 }
 

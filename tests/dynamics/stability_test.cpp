@@ -60,26 +60,33 @@ double amplitude(const SimulationResult& r, double z0, double t0, double t1) {
   return a;
 }
 
-TEST(Stability, Flow5514UndampedHeaveGrowsInTheSimulationAtTheRateOfItsMode) {
+TEST(Stability, Flow5514HeaveModeDecaysInTheSimulationAtTheRateOfItsMode) {
+  // The linearisation about the steady run predicts what a simulation from near it does. The
+  // 5514 at 18 kn without its computed radiation damping and with a declared 2 % of critical
+  // in heave (an explicit extra, for a mode that decays slowly enough to be measured over
+  // minutes): the heave mode's amplitude falls between two late windows by exp(sigma dt).
+  // (Until 2026-12-21 the undamped mode grew, +0.0061 1/s, through the steady Kirchhoff terms
+  // of heave and pitch that the anchor no longer adds: docs/forward-model.md.)
   Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
   ship.forces.radiation_damping.model = "none";
   ship.forces.vertical_damping = {};
+  ship.forces.vertical_damping.heave_damping_ratio = 0.02;
   const SimulationModel m = build_simulation_model(ship);
   const double speed = 18 * 1852.0 / 3600.0;
   StabilityOptions o;
   o.settle_s = 30.0;
   const StabilityAnalysis a = analyse_stability(m, m.parameters, speed, 0.0, std::nullopt, o);
   ASSERT_TRUE(a.converged) << a.message;
-  // The growing oscillation: mostly heave.
-  const LinearMode* grow = nullptr;
+  // The oscillation that is mostly heave.
+  const LinearMode* heave = nullptr;
   for (const LinearMode& mode : a.modes)
-    if (mode.unstable() && mode.period_s > 0.0) grow = &mode;
-  ASSERT_NE(grow, nullptr);
-  EXPECT_GT(grow->kinetic_energy_share[2], 0.5);
-  const double sigma = grow->eigenvalue.real();
-  std::cout << "undamped 5514 at 18 kn: growing mode " << grow->eigenvalue << " 1/s, period " << grow->period_s
-            << " s\n";
-  EXPECT_GT(sigma, 1e-3);
+    if (mode.period_s > 0.0 && mode.kinetic_energy_share[2] > 0.5) heave = &mode;
+  ASSERT_NE(heave, nullptr);
+  const double sigma = heave->eigenvalue.real();
+  std::cout << "5514 at 18 kn, 2 % heave damping: heave mode " << heave->eigenvalue << " 1/s, period "
+            << heave->period_s << " s\n";
+  ASSERT_LT(std::abs(sigma), 0.05);
+  EXPECT_GT(std::abs(sigma), 1e-3);  // a rate the windows below can measure
 
   // From the steady run with 1 cm of heave, straight ahead, propeller at its rate.
   SimulationSetup s;
@@ -92,7 +99,7 @@ TEST(Stability, Flow5514UndampedHeaveGrowsInTheSimulationAtTheRateOfItsMode) {
   StepRudder amidships(0.0, 0.0);
   const SimulationResult r = simulate(m, m.parameters, s, amidships);
   ASSERT_TRUE(r.completed) << r.message;
-  // Late windows, where the decaying modes have died out: the amplitude ratio over 300 s.
+  // Late windows, where the faster-decaying modes have died out: the amplitude ratio over 300 s.
   const double measured = amplitude(r, a.state(kZ), 500, 600) / amplitude(r, a.state(kZ), 200, 300);
   const double predicted = std::exp(sigma * 300.0);
   std::cout << "heave amplitude ratio over 300 s: " << measured << " simulated, " << predicted << " linear\n";

@@ -126,6 +126,41 @@ TEST_F(SpheroidHull, TurningGivesTheAddedMassCoriolisForce) {
             0.01 * ur_raw.stacked().norm());
 }
 
+TEST_F(SpheroidHull, TheAnchorReplacesThePressureIntegralOfTheRigidMotionsOfTheDoubleBodyOnly) {
+  // Kirchhoff's momentum theorem holds for the motions in which the hull and its image above
+  // the rigid lid move as one rigid body: surge, sway and yaw. In heave, roll and pitch the
+  // image moves the other way. So (docs/dissel-hull.md, "Kirchhoff anchor"): the terms of the
+  // steady wrench that mix an in-plane motion (u, v, r) with a vertical one (w, p, q) are the
+  // pressure integral's own, the same with and without the anchor; the terms of two vertical
+  // motions are left out (at the rest attitude the anchored wrench of (w, p, q) alone is
+  // nothing); the in-plane ones are Kirchhoff's. Before, the anchor's Munk roll moment
+  // w A22 v acted on a heeled, drifting hull as a restoring moment of the order of the
+  // hydrostatic one and drove a roll-heave oscillation in fast turns (docs/forward-model.md).
+  const ModelParameters<double> params;
+  auto state = [](double u, double v, double w, double p, double q, double r) {
+    KinematicState<double> k = moving(u, v, r);
+    k.velocity.z() = w;
+    k.angular_velocity = Eigen::Vector3d(p, q, r);
+    return k;
+  };
+  // The wrench is a quadratic form in nu (no lift, no friction): its in-plane x vertical
+  // cross terms are W(nu) - W(nu_h) - W(nu_v).
+  auto cross_terms = [&](const DisselHullModel& m) {
+    return Vector6<double>(m.evaluate_detailed(state(4.0, 1.0, 0.3, 0.02, 0.01, 0.05), params).stacked() -
+                           m.evaluate_detailed(state(4.0, 1.0, 0.0, 0.0, 0.0, 0.05), params).stacked() -
+                           m.evaluate_detailed(state(0.0, 0.0, 0.3, 0.02, 0.01, 0.0), params).stacked());
+  };
+  const Vector6<double> anchored = cross_terms(*model_), plain = cross_terms(*raw_);
+  std::printf("in-plane x vertical terms: |anchored - plain| %.3g of |plain| %.3g N\n", (anchored - plain).norm(),
+              plain.norm());
+  EXPECT_GT(plain.norm(), 1.0);  // there are such terms (u w, v p, ...)
+  EXPECT_LT((anchored - plain).norm(), 1e-9 * plain.norm());
+  const Vector6<double> vertical = model_->evaluate_detailed(state(0.0, 0.0, 0.3, 0.02, 0.01, 0.0), params).stacked();
+  const Vector6<double> vertical_plain = raw_->evaluate_detailed(state(0.0, 0.0, 0.3, 0.02, 0.01, 0.0), params).stacked();
+  EXPECT_GT(vertical_plain.norm(), 1.0);
+  EXPECT_LT(vertical.norm(), 1e-9 * vertical_plain.norm());
+}
+
 TEST_F(SpheroidHull, ForcesScaleWithTheSquareOfTheSpeed) {
   const ModelParameters<double> params;
   const Wrench<double> w1 = model_->evaluate_detailed(moving(2.0, 0.3, 0.02), params);

@@ -871,25 +871,39 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
   out.force = pressure.force - blocked.force;  // [BK2], [11a]: the effect strip feels nothing
   out.moment = pressure.moment - blocked.moment;
   if (d.anchored) {
-    // Kirchhoff's steady force of the unit solutions in place of their rest pressure integral.
-    // The rigid-wall double body's heave and pitch couplings (A13, A15, A35, ...) stand for
-    // the zero-frequency vertical response, which in steady motion belongs to the free
-    // surface and its waves, not to a rigid lid: they stay in the mass matrix and out of the
-    // steady terms (docs/dissel-hull.md).
-    const Vector6<T> an = d.steady_added_mass.cast<T>() * nu;
+    // Kirchhoff's steady force of the unit solutions in place of their rest pressure integral,
+    // for the motions in which the double body and its image above the rigid lid move as one
+    // rigid body: surge, sway and yaw (nu_h = (u, v, 0, 0, 0, r), rotation r e_z). Kirchhoff's
+    // momentum theorem holds for those. In heave, roll and pitch the image moves the other
+    // way, the double body is not rigid, and the theorem does not hold. Of the rest integral's
+    // pairs nu_a nu_b: those of two in-plane motions are replaced by Kirchhoff's; those of an
+    // in-plane and a vertical motion (u w, u q, v p, ...: the hull's forward-speed forces on
+    // its heave, roll and pitch) keep the pressure integral; those of two vertical motions
+    // (w^2, w p, ...: quadratic in the oscillation, a rigid-lid flow whose steady pressure does
+    // work at zero speed) are left out. The rigid-wall double body's heave and pitch couplings
+    // (A13, A15, A35, ...) stand for the zero-frequency vertical response, which in steady
+    // motion belongs to the free surface and its waves, not to a rigid lid: they stay in the
+    // mass matrix and out of the steady terms (docs/dissel-hull.md, "Kirchhoff anchor").
+    Vector6<T> planar = nu;
+    planar[2] = planar[3] = planar[4] = T(0.0);
+    const Vector3<T> planar_velocity(nu[0], nu[1], T(0.0));
+    const Vector3<T> planar_rotation(T(0.0), T(0.0), nu[5]);
+    const Vector6<T> an = d.steady_added_mass.cast<T>() * planar;
     const Vector3<T> momentum = an.template head<3>(), angular = an.template tail<3>();
-    out.force -= k.angular_velocity.cross(momentum);
-    Vector3<T> munk = k.velocity.cross(momentum);
+    out.force -= planar_rotation.cross(momentum);
+    Vector3<T> munk = planar_velocity.cross(momentum);
     // With the lifting surface the lateral flow and its yaw moment come from the lattice,
     // which holds the thin hull's own Munk-type moment; the thickness solution's Munk yaw
     // moment is then not added a second time (docs/dissel-hull.md, "Lift").
     // With a fraction kappa of the Kutta circulation, the flow is kappa of the lifting one and
     // 1 - kappa of the one without circulation, whose yaw moment is this Munk moment.
     if (d.options.lift) munk.z() *= T(1.0) - kutta;
-    out.moment -= k.angular_velocity.cross(angular) + munk;
+    out.moment -= planar_rotation.cross(angular) + munk;
+    auto vertical = [](int i) { return i >= 2 && i <= 4; };  // w, p, q
     int pair = 0;
     for (int a = 0; a < 6; ++a) {
       for (int b = a; b < 6; ++b, ++pair) {
+        if (vertical(a) != vertical(b)) continue;  // kept: the pressure integral's own
         const T product = nu[a] * nu[b];
         for (int i = 0; i < 3; ++i) {
           out.force[i] -= T(d.rest_quadratic(i, pair)) * product;
