@@ -16,6 +16,22 @@ option(DISSEL_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 # scripts/test.sh's sanitizer stage turns it off: there the sanitizers check the libraries,
 # their readers and solvers, which the other tests drive directly (docs/performance.md).
 option(DISSEL_BUILD_CLI "Build the dissel command-line program" ON)
+# The Python module (pybind11, python/): on by default where Debian's pybind11-dev is installed.
+# Debian's own interpreter is preferred to any other python3 on the PATH: its numpy and pytest
+# come from the same packages (scripts/install-deps.sh).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the dissel module")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(DISSEL_BUILD_PYTHON "Build the Python module (needs pybind11)" ${pybind11_FOUND})
+if(DISSEL_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "DISSEL_BUILD_PYTHON=ON needs pybind11 (Debian: pybind11-dev python3-dev python3-numpy)")
+  endif()
+  # The libraries go into a shared module: position-independent code.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -73,6 +89,9 @@ add_subdirectory(lib)
 add_subdirectory(calibration)
 if(DISSEL_BUILD_CLI)
   add_subdirectory(tools)
+endif()
+if(DISSEL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(DISSEL_BUILD_TESTS)

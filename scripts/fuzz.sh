@@ -42,7 +42,7 @@ fi
 
 echo "== configuring and building $build"
 CXX="${CXX:-clang++}" cmake -S "$repo" -B "$build" -DDISSEL_BUILD_FUZZERS=ON \
-  -DDISSEL_BUILD_TESTS=OFF -DDISSEL_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DDISSEL_BUILD_TESTS=OFF -DDISSEL_BUILD_BENCHMARKS=OFF -DDISSEL_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build" -j "${JOBS:-2}" --target "${targets[@]/#/fuzz_}"
 
 scratch="$(mktemp -d "${TMPDIR:-/tmp}/dissel-fuzz.XXXXXX")"

@@ -43,7 +43,7 @@ if [ ! -f build-sanitize/CMakeCache.txt ] && command -v ld.lld >/dev/null; then 
 # Release stage's CLI tests. That saves a third of this stage's compilation
 # (docs/performance.md).
 cmake "${generator[@]}" "${linker[@]}" -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 \
-  -DDISSEL_SANITIZE=ON -DDISSEL_BUILD_BENCHMARKS=OFF -DDISSEL_BUILD_CLI=OFF -DDISSEL_DRIVER_CXX_FLAGS=-O0 >/dev/null
+  -DDISSEL_SANITIZE=ON -DDISSEL_BUILD_BENCHMARKS=OFF -DDISSEL_BUILD_CLI=OFF -DDISSEL_BUILD_PYTHON=OFF -DDISSEL_DRIVER_CXX_FLAGS=-O0 >/dev/null
 cmake --build build-sanitize -j"$jobs"
 # The tests that build a potential-flow hull from a ship file of data/ships/ (the Wigley, the
 # 5514) run here on a coarser mesh of the same hull (tests/support/hull_test_ships.h): the

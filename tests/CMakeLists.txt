@@ -75,6 +75,14 @@ if(TARGET report_test)
   add_dependencies(report_test dissel_cli)
 endif()
 
+# The Python module's tests (pytest): against the program's JSON, bad input, and the examples
+# of docs/python.md.
+if(TARGET dissel_python AND TARGET dissel_cli)
+  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DISSEL_CLI=$<TARGET_FILE:dissel_cli>;DISSEL_SOURCE_DIR=${PROJECT_SOURCE_DIR};DISSEL_CACHE_DIR=${CMAKE_BINARY_DIR}/test-hull-cache")
+endif()
+
 # find_package(dissel) from an installed tree works for a downstream project (not in the
 # sanitizer build, whose library needs the sanitizer runtime at link time).
 if(NOT DISSEL_SANITIZE)

@@ -15,13 +15,10 @@
 #include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/manoeuvres/results_json.h"
 
 namespace dissel::cli {
 namespace {
-
-nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
-  return v ? nlohmann::json(*v * scale) : nlohmann::json(nullptr);
-}
 
 std::string show(const std::optional<double>& v, double scale, int digits, const std::string& unit) {
   if (!v) return "not reached";
@@ -106,20 +103,7 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
       write_outputs(*o, model, run);
       const double lpp = ship.particulars.length_pp_m;
       {
-        nlohmann::json j = {
-            {"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"approach_speed_m_s", setup.approach_speed_m_s},
-            {"propeller_rps", run.propeller_rps}, {"propeller_rps_solved", run.propeller_rps_solved},
-            {"advance_m", opt(m.advance_m)}, {"transfer_m", opt(m.transfer_m)},
-            {"tactical_diameter_m", opt(m.tactical_diameter_m)},
-            {"steady_turning_diameter_m", opt(m.steady_diameter_m)},
-            {"advance_lpp", opt(m.advance_m, 1.0 / lpp)}, {"tactical_diameter_lpp", opt(m.tactical_diameter_m, 1.0 / lpp)},
-            {"steady_turning_diameter_lpp", opt(m.steady_diameter_m, 1.0 / lpp)},
-            {"speed_loss_ratio", opt(m.speed_loss_ratio)}, {"steady_speed_ratio", opt(m.steady_speed_ratio)},
-            {"steady_heel_deg", opt(m.steady_heel_rad, 1.0 / kDeg)},
-            {"steady_drift_deg", opt(m.steady_drift_rad, 1.0 / kDeg)},
-            {"steady_yaw_rate_deg_s", opt(m.steady_yaw_rate_rad_s, 1.0 / kDeg)},
-            {"time_to_90_s", opt(m.time_to_90_s)}, {"time_to_180_s", opt(m.time_to_180_s)},
-            {"warnings", m.warnings}};
+        nlohmann::json j = turning_result_json(ship, *rudder_deg, setup, run, m);
         if (iv.u) {
           j["intervals_95"] = iv.json({"advance_lpp", "transfer_lpp", "tactical_diameter_lpp", "steady_turning_diameter_lpp"},
                                       values(m), {1 / lpp, 1 / lpp, 1 / lpp, 1 / lpp});
@@ -192,13 +176,7 @@ void register_manoeuvre_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
             });
       write_outputs(*o, model, run);
       {
-        nlohmann::json j = {{"ship", ship.name}, {"rudder_deg", *rudder_deg}, {"heading_deg", *heading_deg},
-                            {"approach_speed_m_s", setup.approach_speed_m_s}, {"propeller_rps", run.propeller_rps},
-                            {"first_overshoot_deg", opt(m.first_overshoot_rad, 1 / kDeg)},
-                            {"second_overshoot_deg", opt(m.second_overshoot_rad, 1 / kDeg)},
-                            {"time_to_second_execute_s", opt(m.time_to_second_execute_s)},
-                            {"initial_turning_time_s", opt(m.initial_turning_time_s)},
-                            {"warnings", m.warnings}};
+        nlohmann::json j = zigzag_result_json(ship, *rudder_deg, *heading_deg, setup, run, m);
         if (iv.u) {
           j["intervals_95"] = iv.json({"first_overshoot_deg", "second_overshoot_deg"}, values(m), {1 / kDeg, 1 / kDeg});
           j["interval_basis"] = kIntervalBasis;

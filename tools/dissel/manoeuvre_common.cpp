@@ -71,19 +71,6 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
   return s;
 }
 
-void check_rudder_order(const Ship& ship, double order_deg, const std::string& source,
-                        const std::string& where) {
-  const double stop_deg = ship.rudders.empty() ? 0.0 : ship.rudders.front().max_angle_rad / kDeg;
-  if (!std::isfinite(order_deg) || std::abs(order_deg) > stop_deg * (1.0 + 1e-12)) {
-    throw InputError(source, where,
-                     ship.rudders.empty()
-                         ? std::string("a rudder angle of 0 (the ship has no rudder)")
-                         : "a rudder angle within the rudder's stop, |angle| <= " + csv_number(stop_deg) +
-                               " deg (rudders[0].max_angle_deg of " + ship.name + ")",
-                     csv_number(order_deg) + " deg");
-  }
-}
-
 std::string csv_number(double v) {
   std::ostringstream s;
   s << std::setprecision(9) << v;

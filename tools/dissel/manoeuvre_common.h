@@ -10,6 +10,7 @@
 #include "dissel/io/case_file.h"
 
 #include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/manoeuvres/results_json.h"  // check_rudder_order
 
 namespace dissel::cli {
 
@@ -45,12 +46,6 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration);
 // The longest run a command takes, after the execute [s]: a day of simulated time. Longer
 // runs are not manoeuvres, and an unbounded duration would only exhaust memory.
 inline constexpr double kMaxDurationS = 86400.0;
-
-// A rudder order beyond the rudder's stop (rudders[0].max_angle_deg, the steering gear's
-// limit) is refused, not run at the stop: the command would otherwise report an angle it
-// did not apply. `where` names the flag or the file's field. InputError (exit code 2).
-void check_rudder_order(const Ship& ship, double order_deg, const std::string& source,
-                        const std::string& where);
 
 // A number for CSV output, 9 significant digits (enough to round-trip a float-accurate value).
 std::string csv_number(double v);

@@ -1,0 +1,210 @@
+// The Python module `dissel` (docs/python.md): the library, not the command-line program.
+// Ships from a file or a dict; turning circles and zigzags that return the same dict as
+// `dissel turning|zigzag --json` (both are built by manoeuvres/results_json.h), plus the time
+// series as numpy arrays. Bad input raises ValueError with the message the program prints;
+// the runs release the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dissel/core/error.h"
+#include "dissel/dynamics/model.h"
+#include "dissel/hydro/double_body_cache.h"
+#include "dissel/io/ship_file.h"
+#include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/manoeuvres/measures.h"
+#include "dissel/manoeuvres/results_json.h"
+
+namespace py = pybind11;
+
+namespace dissel {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr const char* kSource = "python";
+constexpr double kMaxDurationS = 86400.0;  // a day, as the program's --duration-s
+
+py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v;
+  return s.str();
+}
+
+// A ship from a path (str or os.PathLike) or from a dict in the ship-file schema
+// (docs/ship-file.md); a dict's hull path is resolved against base_dir (default: the
+// current folder).
+Ship load(const py::object& source, const std::optional<std::string>& base_dir) {
+  if (py::isinstance<py::dict>(source)) {
+    const std::string text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
+    const std::filesystem::path base = base_dir ? std::filesystem::path(*base_dir) : std::filesystem::current_path();
+    return parse_ship_text(text, "ship dict", base);
+  }
+  const py::object fspath = py::module_::import("os").attr("fspath");
+  py::object path;
+  try {
+    path = fspath(source);
+  } catch (const py::error_already_set&) {
+    throw InputError(kSource, "load_ship(source)", "a path (str or os.PathLike) or a dict in the ship-file schema",
+                     py::str(py::type::of(source).attr("__name__")).cast<std::string>());
+  }
+  return load_ship(path.cast<std::string>());
+}
+
+double positive(double v, const char* name, const char* what) {
+  if (!(std::isfinite(v) && v > 0.0)) throw InputError(kSource, name, what, number(v));
+  return v;
+}
+
+ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> speed_kn, double duration_s,
+                        std::optional<double> propeller_rps, double heading_deg, const std::string& integrator,
+                        double time_step_s, double output_interval_s) {
+  if (speed_m_s.has_value() == speed_kn.has_value())
+    throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two",
+                     speed_m_s ? "both" : "neither");
+  ManoeuvreSetup s;
+  s.approach_speed_m_s = speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
+                                   : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
+  if (!(std::isfinite(duration_s) && duration_s > 0.0 && duration_s <= kMaxDurationS))
+    throw InputError(kSource, "duration_s", "a positive duration of at most 86400 s (a day)", number(duration_s));
+  s.duration_s = duration_s;
+  if (propeller_rps) s.propeller_rps = positive(*propeller_rps, "propeller_rps", "a positive, finite rate [1/s]");
+  if (!std::isfinite(heading_deg)) throw InputError(kSource, "initial_heading_deg", "a finite heading [deg]", number(heading_deg));
+  s.initial_heading_rad = heading_deg * kDegree;
+  if (integrator != "rk4" && integrator != "dopri5")
+    throw InputError(kSource, "integrator", "\"rk4\" or \"dopri5\"", "\"" + integrator + "\"");
+  s.integrator.method = integrator;
+  s.integrator.time_step_s = positive(time_step_s, "time_step_s", "a positive step [s]");
+  s.output_interval_s = positive(output_interval_s, "output_interval_s", "a positive interval [s]");
+  return s;
+}
+
+// The run's samples as numpy arrays, in the units of timeseries.csv (docs/frames.md).
+py::dict time_series(const ManoeuvreRun& run) {
+  const std::vector<TrackSample> s = track_samples(run.result);
+  auto column = [&](auto&& get, double scale) {
+    py::array_t<double> a(static_cast<py::ssize_t>(s.size()));
+    auto m = a.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < s.size(); ++i) m(static_cast<py::ssize_t>(i)) = get(s[i]) * scale;
+    return a;
+  };
+  py::dict d;
+  d["time_s"] = column([](const TrackSample& t) { return t.time_s; }, 1.0);
+  d["x_m"] = column([](const TrackSample& t) { return t.x_m; }, 1.0);
+  d["y_m"] = column([](const TrackSample& t) { return t.y_m; }, 1.0);
+  d["heading_deg"] = column([](const TrackSample& t) { return t.heading_rad; }, 1.0 / kDegree);
+  d["drift_deg"] = column([](const TrackSample& t) { return t.drift_rad; }, 1.0 / kDegree);
+  d["roll_deg"] = column([](const TrackSample& t) { return t.roll_rad; }, 1.0 / kDegree);
+  d["u_m_s"] = column([](const TrackSample& t) { return t.u_m_s; }, 1.0);
+  d["v_m_s"] = column([](const TrackSample& t) { return t.v_m_s; }, 1.0);
+  d["yaw_rate_deg_s"] = column([](const TrackSample& t) { return t.yaw_rate_rad_s; }, 1.0 / kDegree);
+  d["rudder_deg"] = column([](const TrackSample& t) { return t.rudder_rad; }, 1.0 / kDegree);
+  return d;
+}
+
+void require_completed(const ManoeuvreRun& run) {
+  if (!run.result.completed) throw std::runtime_error("the simulation stopped: " + run.result.message);
+}
+
+}  // namespace
+}  // namespace dissel
+
+PYBIND11_MODULE(dissel, m) {
+  using namespace dissel;
+  m.doc() = "dissel: ship manoeuvring prediction on a potential-flow hull (docs/python.md)";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  // The potential-flow hull's precompute, cached on disk as the program does
+  // (hydro/double_body_cache.h): $DISSEL_CACHE_DIR, else $XDG_CACHE_HOME/dissel, else ~/.cache/dissel.
+  {
+    HullCacheSettings cache;
+    cache.directory = default_hull_cache_directory();
+    cache.enabled = !cache.directory.empty();
+    set_hull_cache(cache);
+  }
+
+  py::class_<Ship>(m, "Ship", "A ship as read from a ship file (docs/ship-file.md)")
+      .def_property_readonly("name", [](const Ship& s) { return s.name; })
+      .def_property_readonly("length_pp_m", [](const Ship& s) { return s.particulars.length_pp_m; })
+      .def_property_readonly("mass_kg", [](const Ship& s) { return s.mass_kg; })
+      .def("to_dict", [](const Ship& s) { return to_python(nlohmann::json::parse(ship_to_json(s))); },
+           "The ship in the ship-file schema (SI values in the file's units)")
+      .def("__repr__", [](const Ship& s) { return "<dissel.Ship '" + s.name + "'>"; });
+
+  m.def("load_ship", &load, py::arg("source"), py::arg("base_dir") = py::none(),
+        "A ship from a ship file's path, or from a dict in the same schema (hull paths relative to "
+        "base_dir, default the current folder). ValueError names the file or dict and the field.");
+
+  m.def(
+      "turning",
+      [](const Ship& ship, double rudder_deg, std::optional<double> speed_m_s, std::optional<double> speed_kn,
+         double duration_s, std::optional<double> propeller_rps, double initial_heading_deg, const std::string& integrator,
+         double time_step_s, double output_interval_s) {
+        check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
+        const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
+                                              integrator, time_step_s, output_interval_s);
+        ManoeuvreRun run;
+        TurningMeasures measures;
+        {
+          py::gil_scoped_release release;
+          const SimulationModel model = build_simulation_model(ship);
+          run = run_turning(model, model.parameters, setup, rudder_deg * kDegree);
+          require_completed(run);
+          measures = turning_measures(track_samples(run.result), run.execute_time_s, ship.source_file);
+        }
+        py::dict out = to_python(turning_result_json(ship, rudder_deg, setup, run, measures));
+        out["timeseries"] = time_series(run);
+        return out;
+      },
+      py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("speed_m_s") = py::none(),
+      py::arg("speed_kn") = py::none(), py::arg("duration_s") = 600.0, py::arg("propeller_rps") = py::none(),
+      py::arg("initial_heading_deg") = 0.0, py::arg("integrator") = "dopri5", py::arg("time_step_s") = 0.05,
+      py::arg("output_interval_s") = 0.5,
+      "Turning circle: the dict of `dissel turning --json` (advance, transfer, tactical and steady "
+      "diameter, steady heel, drift, speed loss, warnings), and 'timeseries': numpy arrays. "
+      "The propeller at self-propulsion unless propeller_rps is given.");
+
+  m.def(
+      "zigzag",
+      [](const Ship& ship, double rudder_deg, double heading_deg, std::optional<double> speed_m_s,
+         std::optional<double> speed_kn, double duration_s, std::optional<double> propeller_rps,
+         double initial_heading_deg, const std::string& integrator, double time_step_s, double output_interval_s) {
+        check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
+        if (!(std::isfinite(heading_deg) && std::abs(heading_deg) > 0.0))
+          throw InputError(kSource, "heading_deg", "a non-zero, finite check angle [deg]", number(heading_deg));
+        const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
+                                              integrator, time_step_s, output_interval_s);
+        ManoeuvreRun run;
+        ZigzagMeasures measures;
+        {
+          py::gil_scoped_release release;
+          const SimulationModel model = build_simulation_model(ship);
+          run = run_zigzag(model, model.parameters, setup, rudder_deg * kDegree, heading_deg * kDegree);
+          require_completed(run);
+          measures = zigzag_measures(track_samples(run.result), run.execute_time_s, std::abs(rudder_deg) * kDegree,
+                                     std::abs(heading_deg) * kDegree, ship.source_file);
+        }
+        py::dict out = to_python(zigzag_result_json(ship, rudder_deg, heading_deg, setup, run, measures));
+        out["timeseries"] = time_series(run);
+        return out;
+      },
+      py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("heading_deg"), py::arg("speed_m_s") = py::none(),
+      py::arg("speed_kn") = py::none(), py::arg("duration_s") = 300.0, py::arg("propeller_rps") = py::none(),
+      py::arg("initial_heading_deg") = 0.0, py::arg("integrator") = "dopri5", py::arg("time_step_s") = 0.05,
+      py::arg("output_interval_s") = 0.5,
+      "Zigzag rudder_deg/heading_deg (positive: first turn to starboard): the dict of `dissel zigzag "
+      "--json` (first and second overshoot, time to the second execute, warnings) and 'timeseries'.");
+}

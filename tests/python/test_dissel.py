@@ -1,0 +1,128 @@
+"""The Python module against the program it shares its library with (docs/python.md).
+
+Run by ctest (python.pytest) with PYTHONPATH at build/python, DISSEL_CLI the dissel program
+of the same build and DISSEL_SOURCE_DIR the source tree.
+"""
+import json
+import os
+import pathlib
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import dissel
+
+SOURCE = pathlib.Path(os.environ["DISSEL_SOURCE_DIR"])
+CLI = os.environ["DISSEL_CLI"]
+KVLCC2 = SOURCE / "data" / "ships" / "kvlcc2-l7.json"
+
+
+def cli_json(*args):
+    out = subprocess.run([CLI, *args, "--json"], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def without_series(result):
+    return {k: v for k, v in result.items() if k != "timeseries"}
+
+
+def test_turning_is_the_programs_result_to_the_last_digit():
+    ship = dissel.load_ship(str(KVLCC2))
+    py = dissel.turning(ship, rudder_deg=35.0, speed_m_s=1.1725, duration_s=120.0)
+    cli = cli_json("turning", str(KVLCC2), "--rudder-deg", "35", "--speed-m-s", "1.1725", "--duration-s", "120")
+    assert without_series(py) == cli
+    assert py["tactical_diameter_m"] is not None and py["tactical_diameter_m"] > 0.0
+
+
+def test_zigzag_is_the_programs_result_to_the_last_digit():
+    ship = dissel.load_ship(KVLCC2)  # a pathlib.Path works as well as a str
+    py = dissel.zigzag(ship, rudder_deg=-20.0, heading_deg=20.0, speed_m_s=1.1725, duration_s=120.0,
+                       integrator="rk4", time_step_s=0.05)
+    cli = cli_json("zigzag", str(KVLCC2), "--rudder-deg", "-20", "--heading-deg", "20", "--speed-m-s", "1.1725",
+                   "--duration-s", "120", "--integrator", "rk4", "--time-step-s", "0.05")
+    assert without_series(py) == cli
+    assert py["first_overshoot_deg"] > 0.0
+
+
+def test_a_ship_dict_gives_the_same_ship_as_its_file():
+    with open(KVLCC2) as f:
+        d = json.load(f)
+    from_dict = dissel.load_ship(d, base_dir=str(KVLCC2.parent))
+    from_file = dissel.load_ship(str(KVLCC2))
+    assert from_dict.name == from_file.name and from_dict.mass_kg == from_file.mass_kg
+    a = dissel.turning(from_dict, rudder_deg=20.0, speed_kn=4.0, duration_s=60.0)
+    b = dissel.turning(from_file, rudder_deg=20.0, speed_kn=4.0, duration_s=60.0)
+    assert without_series(a) == without_series(b)
+    # And the ship's own dict reads back as the same ship.
+    again = dissel.load_ship(from_file.to_dict(), base_dir=str(KVLCC2.parent))
+    assert again.mass_kg == from_file.mass_kg
+
+
+def test_the_time_series_are_numpy_arrays_of_the_run():
+    r = dissel.turning(dissel.load_ship(str(KVLCC2)), rudder_deg=35.0, speed_m_s=1.1725, duration_s=120.0,
+                       output_interval_s=0.5)
+    ts = r["timeseries"]
+    t = ts["time_s"]
+    assert isinstance(t, np.ndarray) and t.dtype == np.float64
+    # Every output interval, from the start of the approach to the end of the run (the
+    # turn's duration counts from the execute).
+    assert np.max(np.abs(np.diff(t) - 0.5)) < 1e-9 and t[0] == 0.0 and t[-1] >= 120.0
+    for key in ("x_m", "y_m", "heading_deg", "drift_deg", "roll_deg", "u_m_s", "v_m_s", "yaw_rate_deg_s", "rudder_deg"):
+        assert ts[key].shape == t.shape, key
+    # A 35 deg starboard turn: the rudder reaches +35 deg and the heading turns past 180 deg
+    # (to starboard: negative, heading positive to port, docs/frames.md).
+    assert abs(ts["rudder_deg"].max() - 35.0) < 1e-9
+    assert ts["heading_deg"][-1] < -180.0
+    assert r["time_to_180_s"] < 120.0
+
+
+def test_a_bad_ship_dict_raises_value_error_naming_the_field():
+    with open(KVLCC2) as f:
+        d = json.load(f)
+    d["mass"]["mass_kg"] = -1.0
+    with pytest.raises(ValueError, match=r"ship dict.*/mass/mass_kg"):
+        dissel.load_ship(d, base_dir=str(KVLCC2.parent))
+    with pytest.raises(ValueError, match=r"load_ship\(source\)"):
+        dissel.load_ship(42)
+
+
+def test_a_missing_file_raises_value_error_naming_it():
+    with pytest.raises(ValueError, match="no-such-ship.json"):
+        dissel.load_ship("no-such-ship.json")
+
+
+def test_bad_arguments_raise_value_error_with_the_programs_words():
+    ship = dissel.load_ship(str(KVLCC2))
+    with pytest.raises(ValueError, match=r"rudder_deg.*within the rudder's stop"):
+        dissel.turning(ship, rudder_deg=1000.0, speed_m_s=1.0)
+    with pytest.raises(ValueError, match=r"rudder_deg"):
+        dissel.turning(ship, rudder_deg=float("nan"), speed_m_s=1.0)
+    with pytest.raises(ValueError, match=r"speed_m_s, speed_kn.*exactly one"):
+        dissel.turning(ship, rudder_deg=10.0, speed_m_s=1.0, speed_kn=2.0)
+    with pytest.raises(ValueError, match=r"speed_m_s.*positive"):
+        dissel.turning(ship, rudder_deg=10.0, speed_m_s=float("inf"))
+    with pytest.raises(ValueError, match=r"duration_s"):
+        dissel.zigzag(ship, rudder_deg=10.0, heading_deg=10.0, speed_m_s=1.0, duration_s=1e9)
+    with pytest.raises(ValueError, match=r"heading_deg.*non-zero"):
+        dissel.zigzag(ship, rudder_deg=10.0, heading_deg=0.0, speed_m_s=1.0)
+    with pytest.raises(ValueError, match=r"integrator"):
+        dissel.turning(ship, rudder_deg=10.0, speed_m_s=1.0, integrator="euler")
+    # The program refuses the same rudder order with the same words.
+    out = subprocess.run([CLI, "turning", str(KVLCC2), "--rudder-deg", "1000", "--speed-m-s", "1"],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "within the rudder's stop" in out.stderr
+
+
+def test_the_examples_of_docs_python_md_run():
+    text = (SOURCE / "docs" / "python.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks, "docs/python.md has no python example"
+    cwd = os.getcwd()
+    os.chdir(SOURCE)  # the examples use the repository's paths
+    try:
+        for code in blocks:
+            exec(compile(code, "docs/python.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
