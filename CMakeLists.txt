@@ -72,17 +72,24 @@ if(DISSEL_SANITIZE)
   target_link_options(dissel_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Extra compile flags for the driver code only: the test programs and the command-line
-# program's own units, not the libraries they call. scripts/test.sh's sanitizer stage sets
+# Extra compile flags for the driver code only: the test programs, the command-line
+# program's own units and the Python module, not the libraries they call. scripts/test.sh's sanitizer stage sets
 # -O0 here: those units are mostly template instantiation (gtest, CLI11, nlohmann/json,
 # Eigen) and compile in about half the time at -O0, while the computation they drive stays in
 # the libraries at the build type's level. The sanitizers instrument them either way.
 set(DISSEL_DRIVER_CXX_FLAGS "" CACHE STRING
     "Extra compile flags for the test programs and the dissel program's own units (not the libraries)")
+# Without them, an optimised build (Release, RelWithDebInfo: scripts/build.sh's tree) compiles
+# the driver code at -O1: it is glue that drives the libraries, which stay at -O3, and -O1
+# compiles it in 60-65 % of -O3's time (report_test 11.6 s against 19.0 s, calibration_test
+# 14.0 s against 20.7 s, GCC 12) with no measurable change in a whole-process run
+# (docs/performance.md, "CI").
 add_library(dissel_driver_flags INTERFACE)
 if(DISSEL_DRIVER_CXX_FLAGS)
   separate_arguments(_dissel_driver_flags UNIX_COMMAND "${DISSEL_DRIVER_CXX_FLAGS}")
   target_compile_options(dissel_driver_flags INTERFACE ${_dissel_driver_flags})
+elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(dissel_driver_flags INTERFACE -O1)
 endif()
 
 add_subdirectory(lib)

@@ -18,6 +18,7 @@
 #include "dissel/dynamics/model.h"
 #include "dissel/hydro/double_body_cache.h"
 #include "dissel/io/ship_file.h"
+#include "dissel/io/text.h"
 #include "dissel/manoeuvres/manoeuvres.h"
 #include "dissel/manoeuvres/measures.h"
 #include "dissel/manoeuvres/results_json.h"
@@ -32,12 +33,6 @@ constexpr const char* kSource = "python";
 constexpr double kMaxDurationS = 86400.0;  // a day, as the program's --duration-s
 
 py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << std::setprecision(9) << v;
-  return s.str();
-}
 
 // A ship from a path (str or os.PathLike) or from a dict in the ship-file schema
 // (docs/ship-file.md); a dict's hull path is resolved against base_dir (default: the
@@ -60,7 +55,7 @@ Ship load(const py::object& source, const std::optional<std::string>& base_dir) 
 }
 
 double positive(double v, const char* name, const char* what) {
-  if (!(std::isfinite(v) && v > 0.0)) throw InputError(kSource, name, what, number(v));
+  if (!(std::isfinite(v) && v > 0.0)) throw InputError(kSource, name, what, format_number(v));
   return v;
 }
 
@@ -74,10 +69,10 @@ ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> s
   s.approach_speed_m_s = speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
                                    : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
   if (!(std::isfinite(duration_s) && duration_s > 0.0 && duration_s <= kMaxDurationS))
-    throw InputError(kSource, "duration_s", "a positive duration of at most 86400 s (a day)", number(duration_s));
+    throw InputError(kSource, "duration_s", "a positive duration of at most 86400 s (a day)", format_number(duration_s));
   s.duration_s = duration_s;
   if (propeller_rps) s.propeller_rps = positive(*propeller_rps, "propeller_rps", "a positive, finite rate [1/s]");
-  if (!std::isfinite(heading_deg)) throw InputError(kSource, "initial_heading_deg", "a finite heading [deg]", number(heading_deg));
+  if (!std::isfinite(heading_deg)) throw InputError(kSource, "initial_heading_deg", "a finite heading [deg]", format_number(heading_deg));
   s.initial_heading_rad = heading_deg * kDegree;
   if (integrator != "rk4" && integrator != "dopri5")
     throw InputError(kSource, "integrator", "\"rk4\" or \"dopri5\"", "\"" + integrator + "\"");
@@ -110,8 +105,23 @@ py::dict time_series(const ManoeuvreRun& run) {
   return d;
 }
 
-void require_completed(const ManoeuvreRun& run) {
-  if (!run.result.completed) throw std::runtime_error("the simulation stopped: " + run.result.message);
+// Builds the model and runs the manoeuvre without the GIL; `run_of(model)` gives the run and
+// `result_of(run)` its result JSON (no Python objects in either). The result dict, with the
+// run's time series.
+template <typename RunOf, typename ResultOf>
+py::dict run_manoeuvre(const Ship& ship, RunOf&& run_of, ResultOf&& result_of) {
+  ManoeuvreRun run;
+  nlohmann::json result;
+  {
+    py::gil_scoped_release release;
+    const SimulationModel model = build_simulation_model(ship);
+    run = run_of(model);
+    if (!run.result.completed) throw std::runtime_error("the simulation stopped: " + run.result.message);
+    result = result_of(run);
+  }
+  py::dict out = to_python(result);
+  out["timeseries"] = time_series(run);
+  return out;
 }
 
 }  // namespace
@@ -156,18 +166,12 @@ PYBIND11_MODULE(dissel, m) {
         check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
         const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
                                               integrator, time_step_s, output_interval_s);
-        ManoeuvreRun run;
-        TurningMeasures measures;
-        {
-          py::gil_scoped_release release;
-          const SimulationModel model = build_simulation_model(ship);
-          run = run_turning(model, model.parameters, setup, rudder_deg * kDegree);
-          require_completed(run);
-          measures = turning_measures(track_samples(run.result), run.execute_time_s, ship.source_file);
-        }
-        py::dict out = to_python(turning_result_json(ship, rudder_deg, setup, run, measures));
-        out["timeseries"] = time_series(run);
-        return out;
+        return run_manoeuvre(
+            ship, [&](const SimulationModel& model) { return run_turning(model, model.parameters, setup, rudder_deg * kDegree); },
+            [&](const ManoeuvreRun& run) {
+              const TurningMeasures measures = turning_measures(track_samples(run.result), run.execute_time_s, ship.source_file);
+              return turning_result_json(ship, rudder_deg, setup, run, measures);
+            });
       },
       py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("speed_m_s") = py::none(),
       py::arg("speed_kn") = py::none(), py::arg("duration_s") = 600.0, py::arg("propeller_rps") = py::none(),
@@ -184,22 +188,20 @@ PYBIND11_MODULE(dissel, m) {
          double initial_heading_deg, const std::string& integrator, double time_step_s, double output_interval_s) {
         check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
         if (!(std::isfinite(heading_deg) && std::abs(heading_deg) > 0.0))
-          throw InputError(kSource, "heading_deg", "a non-zero, finite check angle [deg]", number(heading_deg));
+          throw InputError(kSource, "heading_deg", "a non-zero, finite check angle [deg]", format_number(heading_deg));
         const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
                                               integrator, time_step_s, output_interval_s);
-        ManoeuvreRun run;
-        ZigzagMeasures measures;
-        {
-          py::gil_scoped_release release;
-          const SimulationModel model = build_simulation_model(ship);
-          run = run_zigzag(model, model.parameters, setup, rudder_deg * kDegree, heading_deg * kDegree);
-          require_completed(run);
-          measures = zigzag_measures(track_samples(run.result), run.execute_time_s, std::abs(rudder_deg) * kDegree,
-                                     std::abs(heading_deg) * kDegree, ship.source_file);
-        }
-        py::dict out = to_python(zigzag_result_json(ship, rudder_deg, heading_deg, setup, run, measures));
-        out["timeseries"] = time_series(run);
-        return out;
+        return run_manoeuvre(
+            ship,
+            [&](const SimulationModel& model) {
+              return run_zigzag(model, model.parameters, setup, rudder_deg * kDegree, heading_deg * kDegree);
+            },
+            [&](const ManoeuvreRun& run) {
+              const ZigzagMeasures measures =
+                  zigzag_measures(track_samples(run.result), run.execute_time_s, std::abs(rudder_deg) * kDegree,
+                                  std::abs(heading_deg) * kDegree, ship.source_file);
+              return zigzag_result_json(ship, rudder_deg, heading_deg, setup, run, measures);
+            });
       },
       py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("heading_deg"), py::arg("speed_m_s") = py::none(),
       py::arg("speed_kn") = py::none(), py::arg("duration_s") = 300.0, py::arg("propeller_rps") = py::none(),

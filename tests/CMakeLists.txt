@@ -23,15 +23,6 @@ endif()
 # 2026-12-21, docs/performance.md), where the others ran as before.
 set(DISSEL_NUMERIC_TESTS dissel_hull_test free_motion_test panel_added_mass_test double_body_test lifting_surface_test
     rudder_test submerged_body_test rudder_inflow_test kvlcc2_test symmetry_test)
-# In an optimised build without driver flags of its own (scripts/build.sh's Release tree), the
-# other test programs' own units compile at -O1: they are gtest, nlohmann/json and Eigen
-# instantiations that drive the library, which stays at -O3. -O1 compiles them in 60-65 % of
-# -O3's time (report_test 11.6 s against 19.0 s, calibration_test 14.0 s against 20.7 s,
-# GCC 12, 2026-12-21) and gives the same floating-point results (no fast-math).
-set(DISSEL_TEST_OWN_CXX_FLAGS "")
-if(NOT DISSEL_DRIVER_CXX_FLAGS AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-  set(DISSEL_TEST_OWN_CXX_FLAGS -O1)
-endif()
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -39,7 +30,6 @@ foreach(src ${DISSEL_TEST_SOURCES})
                         GTest::gtest GTest::gtest_main)
   if(NOT name IN_LIST DISSEL_NUMERIC_TESTS)
     target_link_libraries(${name} PRIVATE dissel_driver_flags)
-    target_compile_options(${name} PRIVATE ${DISSEL_TEST_OWN_CXX_FLAGS})
   endif()
   # The dissel processes that the CLI and report tests start keep the potential-flow hull's
   # precompute in the build tree's own cache folder, not the user's (hydro/double_body_cache.h).

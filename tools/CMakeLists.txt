@@ -2,13 +2,6 @@ file(GLOB DISSEL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/disse
 add_executable(dissel_cli ${DISSEL_CLI_SOURCES})
 set_target_properties(dissel_cli PROPERTIES OUTPUT_NAME dissel)
 target_link_libraries(dissel_cli PRIVATE dissel::dissel dissel::calibration CLI11::CLI11 dissel_warnings dissel_driver_flags)
-# The program's own units (flags, files, JSON, the report's page and figures; the computation
-# is in the libraries, at -O3) compile at -O1 in an optimised build without driver flags of its
-# own: 35-40 % less compile time than -O3 (tests/CMakeLists.txt), no measurable change in a
-# whole-process run (docs/performance.md, "CI").
-if(NOT DISSEL_DRIVER_CXX_FLAGS AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-  target_compile_options(dissel_cli PRIVATE -O1)
-endif()
 
 # dissel report's reproducibility section: the version from project(), and the git commit of
 # the source tree at build time (regenerated at every build, rewritten only when it changes).

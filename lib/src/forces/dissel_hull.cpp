@@ -287,9 +287,14 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
     };
     std::array<Vector6<double>, 6> diagonal;
     for (int a = 0; a < 6; ++a) diagonal[a] = integral(Vector6<double>::Unit(a));
+    // Only the pairs the anchor replaces (two in-plane motions: u, v, r) or leaves out (two
+    // vertical ones: w, p, q); a pair of an in-plane and a vertical motion keeps the pressure
+    // integral's own term, so its column stays zero (docs/dissel-hull.md, "Kirchhoff anchor").
+    auto vertical = [](int i) { return i >= 2 && i <= 4; };
     int pair = 0;
     for (int a = 0; a < 6; ++a) {
       for (int b = a; b < 6; ++b, ++pair) {
+        if (vertical(a) != vertical(b)) continue;
         d.rest_quadratic.col(pair) =
             a == b ? diagonal[a]
                    : Vector6<double>(integral(Vector6<double>::Unit(a) + Vector6<double>::Unit(b)) - diagonal[a] -

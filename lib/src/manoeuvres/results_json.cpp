@@ -1,12 +1,11 @@
 #include "dissel/manoeuvres/results_json.h"
 
 #include <cmath>
-#include <iomanip>
 #include <numbers>
 #include <optional>
-#include <sstream>
 
 #include "dissel/core/error.h"
+#include "dissel/io/text.h"
 
 namespace dissel {
 namespace {
@@ -15,12 +14,6 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
   return v ? nlohmann::json(*v * scale) : nlohmann::json(nullptr);
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << std::setprecision(9) << v;
-  return s.str();
 }
 
 }  // namespace
@@ -70,9 +63,9 @@ void check_rudder_order(const Ship& ship, double order_deg, const std::string& s
     throw InputError(source, where,
                      ship.rudders.empty()
                          ? std::string("a rudder angle of 0 (the ship has no rudder)")
-                         : "a rudder angle within the rudder's stop, |angle| <= " + number(stop_deg) +
+                         : "a rudder angle within the rudder's stop, |angle| <= " + format_number(stop_deg) +
                                " deg (rudders[0].max_angle_deg of " + ship.name + ")",
-                     number(order_deg) + " deg");
+                     format_number(order_deg) + " deg");
   }
 }
 

@@ -154,7 +154,9 @@ struct DisselHullData {
   double rest_heel_rad = 0;
   DisselHullOptions options;
   // The steady pressure integral over the rest wetted surface without lift, as a quadratic
-  // form in nu: W_i = sum over pairs a <= b of rest_quadratic(i, pair) nu_a nu_b.
+  // form in nu: W_i = sum over pairs a <= b of rest_quadratic(i, pair) nu_a nu_b, over the
+  // pairs that the Kirchhoff anchor takes out (two in-plane or two vertical motions); the
+  // columns of the mixed pairs are zero.
   Eigen::Matrix<double, 6, 21> rest_quadratic = Eigen::Matrix<double, 6, 21>::Zero();
   // The added mass of the steady Kirchhoff terms: that of the double body without the rows
   // and columns of heave and pitch.
@@ -899,11 +901,10 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
     // 1 - kappa of the one without circulation, whose yaw moment is this Munk moment.
     if (d.options.lift) munk.z() *= T(1.0) - kutta;
     out.moment -= planar_rotation.cross(angular) + munk;
-    auto vertical = [](int i) { return i >= 2 && i <= 4; };  // w, p, q
+    // The rest integral's pairs that the anchor takes out (rest_quadratic holds only those).
     int pair = 0;
     for (int a = 0; a < 6; ++a) {
       for (int b = a; b < 6; ++b, ++pair) {
-        if (vertical(a) != vertical(b)) continue;  // kept: the pressure integral's own
         const T product = nu[a] * nu[b];
         for (int i = 0; i < 3; ++i) {
           out.force[i] -= T(d.rest_quadratic(i, pair)) * product;
