@@ -1,6 +1,7 @@
 // Cost of whole manoeuvres: a 600 s full-scale turning circle of the 5514 with body-exact
 // hydrostatics on every right-hand-side evaluation (offsets hull, about 5200 facets), and
-// an MMG-only turning circle of the KVLCC2 L7 model (linear restoring). The real-time factor
+// an MMG-only turning circle of the KVLCC2 L7 model (linear restoring), at RK4 and at the
+// commands' default dopri5. The real-time factor
 // is simulated time over wall time.
 // Run: build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -12,6 +13,8 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+// step > 0: RK4 at that step, 1 s output; step = 0: dopri5 at the commands' defaults
+// (tolerances 1e-6, 0.5 s output, which bounds its steps).
 void turning(benchmark::State& state, const char* ship_file, double speed, double rudder_deg,
              double duration, double step) {
   const dissel::SimulationModel model = dissel::build_simulation_model(
@@ -20,8 +23,14 @@ void turning(benchmark::State& state, const char* ship_file, double speed, doubl
   setup.approach_speed_m_s = speed;
   setup.approach_time_s = 0.0;
   setup.duration_s = duration;
-  setup.output_interval_s = 1.0;
-  setup.integrator.time_step_s = step;
+  setup.output_interval_s = step > 0.0 ? 1.0 : 0.5;
+  if (step > 0.0) {
+    setup.integrator.method = "rk4";
+    setup.integrator.time_step_s = step;
+  } else {
+    setup.integrator.method = "dopri5";
+    setup.integrator.time_step_s = 0.05;
+  }
   setup.propeller_rps = 1.0;  // the solve is set-up cost, not the time loop's
   int evaluations = 0;
   for (auto _ : state) {
@@ -44,6 +53,18 @@ void BM_TurningKvlcc2Mmg(benchmark::State& state) {
   turning(state, "kvlcc2-l7.json", 1.1725, -35.0, 100.0, 0.05);
 }
 BENCHMARK(BM_TurningKvlcc2Mmg)->Unit(benchmark::kMillisecond);
+
+// Issue 20's case: the 200 s turn at the commands' default integrator.
+void BM_TurningKvlcc2MmgDopri5_200s(benchmark::State& state) {
+  turning(state, "kvlcc2-l7.json", 1.1725, -35.0, 200.0, 0.0);
+}
+BENCHMARK(BM_TurningKvlcc2MmgDopri5_200s)->Unit(benchmark::kMillisecond);
+
+// The 5514's 600 s turn on the potential-flow hull (18 kn), after its precompute.
+void BM_Turning5514FlowDopri5_600s(benchmark::State& state) {
+  turning(state, "5514.json", 9.26, 35.0, 600.0, 0.0);
+}
+BENCHMARK(BM_Turning5514FlowDopri5_600s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

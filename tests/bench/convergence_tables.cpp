@@ -7,9 +7,11 @@
 // Run (Release; 2.5 to 3 minutes on one core of the development machine):
 //   build/bin/convergence_tables                       every case
 //   build/bin/convergence_tables sphere wing           only the named cases
-// Cases: sphere, spheroid, wing, wigley-hydrostatics, wigley-michell, wigley-panel.
+// Cases: sphere, spheroid, wing, wigley-hydrostatics, wigley-michell, wigley-panel,
+// wigley-double-body.
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -186,40 +188,77 @@ void sphere_case() {
   const double radius = 1.0;
   const double volume = 4.0 / 3.0 * kPi * radius * radius * radius;
   std::printf(
-      "Reference: A/(rho V) = 0.5 (V = 4/3 pi a^3 = %.6f m^3). Icosphere, h halves per level.\n\n",
+      "Reference: A/(rho V) = 0.5 (V = 4/3 pi a^3 = %.6f m^3). Icosphere, h halves per level.\n"
+      "Direct: Green's identity (the default); source: Hess & Smith with the curvature correction;\n"
+      "plain: Hess & Smith without it.\n\n",
       volume);
-  Table table({"panels (level)", "A/(ρV) (ref. 0.5)", "error vs ½ρV", "order", "error vs ½ρV_mesh",
-               "order", "plain H–S vs ½ρV", "order", "plain vs ½ρV_mesh", "order", "V_mesh/V − 1",
-               "solve (s)"});
+  Table table({"panels (level)", "direct A/(ρV) (ref. 0.5)", "direct vs ½ρV", "order", "direct vs ½ρV_mesh",
+               "order", "source vs ½ρV", "order", "plain source vs ½ρV", "order", "V_mesh/V − 1",
+               "direct solve (s)", "source solve (s)"});
   double e[4] = {0, 0, 0, 0}, h_prev = 0.0;
   for (int level = 1; level <= 4; ++level) {
     const TriangleMesh mesh = test::make_icosphere(radius, level);
     const double v_mesh = signed_volume(mesh);
-    PanelSolution corrected, plain;
-    PanelOptions plain_options;
+    PanelSolution direct, corrected, plain;
+    PanelOptions source_options, plain_options;
+    source_options.formulation = plain_options.formulation = PanelFormulation::kSource;
     plain_options.curvature_correction = false;
-    const double t = timed([&] { corrected = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
+    const double t = timed([&] { direct = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
+    const double t_source = timed([&] { corrected = solve_radiation(mesh, Eigen::Vector3d::Zero(), source_options); });
     plain = solve_radiation(mesh, Eigen::Vector3d::Zero(), plain_options);
+    const double ad = added_mass(mesh, direct, kRho).diagonal().head<3>().mean();
     const double a = added_mass(mesh, corrected, kRho).diagonal().head<3>().mean();
     const double ap = added_mass(mesh, plain, kRho).diagonal().head<3>().mean();
-    const double now[4] = {a / (0.5 * kRho * volume) - 1.0, a / (0.5 * kRho * v_mesh) - 1.0,
-                           ap / (0.5 * kRho * volume) - 1.0, ap / (0.5 * kRho * v_mesh) - 1.0};
+    const double now[4] = {ad / (0.5 * kRho * volume) - 1.0, ad / (0.5 * kRho * v_mesh) - 1.0,
+                           a / (0.5 * kRho * volume) - 1.0, ap / (0.5 * kRho * volume) - 1.0};
     const double h = std::pow(0.5, level);
     std::vector<std::string> row = {
         std::to_string(mesh.triangles.size()) + " (" + std::to_string(level) + ")",
-        fixed(a / (kRho * volume), 5)};
+        fixed(ad / (kRho * volume), 5)};
     for (int i = 0; i < 4; ++i) {
-      row.push_back(percent(now[i]));
+      row.push_back(percent(now[i], i == 0 ? 3 : 2));
       row.push_back(level == 1 ? "–" : observed_order(e[i], now[i], h_prev, h));
       e[i] = now[i];
     }
     row.push_back(percent(v_mesh / volume - 1.0));
     row.push_back(seconds(t));
+    row.push_back(seconds(t_source));
     table.add(row);
     h_prev = h;
     std::fflush(stdout);
   }
   table.print();
+
+  std::printf(
+      "### Latitude-longitude sphere (Capytaine's mesh_sphere), direct formulation\n\n"
+      "bands x sectors from pole to pole; the coplanar pairs merged into quadrilaterals (the\n"
+      "default), and the same facets solved as triangles. h ~ 1/bands.\n\n");
+  Table uv({"bands × sectors (facets)", "quad panels", "A/(ρV)", "error vs ½ρV", "order", "V_mesh/V − 1",
+            "solve (s)", "as triangles: error", "order", "solve (s)"});
+  struct Grid {
+    int bands, sectors;
+  };
+  double eq = 0.0, et = 0.0;
+  h_prev = 0.0;
+  bool first = true;
+  for (const Grid g : {Grid{16, 32}, Grid{23, 45}, Grid{32, 64}, Grid{45, 90}}) {
+    const TriangleMesh mesh = test::make_uv_sphere(radius, g.bands, g.sectors);
+    PanelSolution quads, triangles;
+    PanelOptions unmerged;
+    unmerged.merge_coplanar_pairs = false;
+    const double tq = timed([&] { quads = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
+    const double tt = timed([&] { triangles = solve_radiation(mesh, Eigen::Vector3d::Zero(), unmerged); });
+    const double aq = added_mass(mesh, quads, kRho)(0, 0), at = added_mass(mesh, triangles, kRho)(0, 0);
+    const double nq = aq / (0.5 * kRho * volume) - 1.0, nt = at / (0.5 * kRho * volume) - 1.0;
+    const double h = 1.0 / g.bands;
+    uv.add({std::to_string(g.bands) + " × " + std::to_string(g.sectors) + " (" + std::to_string(mesh.triangles.size()) + ")",
+            std::to_string(quads.unknowns), fixed(aq / (kRho * volume), 5), percent(nq, 3),
+            first ? "–" : observed_order(eq, nq, h_prev, h), percent(signed_volume(mesh) / volume - 1.0), seconds(tq),
+            percent(nt, 3), first ? "–" : observed_order(et, nt, h_prev, h), seconds(tt)});
+    eq = nq, et = nt, h_prev = h, first = false;
+    std::fflush(stdout);
+  }
+  uv.print();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -238,13 +277,15 @@ void spheroid_case() {
   struct Mesh {
     int stations, sectors;
   };
-  const std::vector<Mesh> meshes = {{20, 12}, {30, 18}, {40, 24}, {50, 30}, {60, 36}, {70, 42}};
+  const std::vector<Mesh> meshes = {{20, 12}, {30, 18}, {40, 24}, {50, 30}, {60, 36}, {70, 42}, {80, 48}};
   Table lamb({"panels (st × sec)", "k1 (ref. " + fixed(k.k1, 6) + ")", "error", "order",
               "k2 (ref. " + fixed(k.k2, 6) + ")", "error", "order",
               "k′ from A66 (ref. " + fixed(k.k_prime, 6) + ")", "error", "order", "V_mesh/V − 1",
               "solve (s)"});
   Table own_volume(
       {"panels (st × sec)", "k1 error", "order", "k2 error", "order", "k′ error", "order"});
+  Table source({"facets (st × sec)", "k1 error", "order", "k2 error", "order", "k′ error", "order", "solve (s)"});
+  std::vector<double> prev_source(3, 0.0);
   Table munk({"panels (st × sec)",
               "(A22 − A11)/(ρV) (ref. k2 − k1 = " + fixed(k.k2 - k.k1, 6) + ")", "error", "order",
               "N/(−ρV u v) from the pressure (same ref.)", "error", "order", "‖F‖/(½ρU²V^⅔)",
@@ -256,8 +297,15 @@ void spheroid_case() {
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const TriangleMesh mesh =
         test::make_prolate_spheroid(a, b, meshes[m].stations, meshes[m].sectors);
-    PanelSolution solution;
+    PanelSolution solution, source_solution;
     const double t = timed([&] { solution = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
+    PanelOptions source_options;
+    source_options.formulation = PanelFormulation::kSource;
+    const double t_source =
+        timed([&] { source_solution = solve_radiation(mesh, Eigen::Vector3d::Zero(), source_options); });
+    const Eigen::Matrix<double, 6, 6> as = added_mass(mesh, source_solution, kRho);
+    const double now_source[3] = {as(0, 0) / (kRho * volume) / k.k1 - 1.0, as(1, 1) / (kRho * volume) / k.k2 - 1.0,
+                                  as(5, 5) / (kRho * inertia) / k.k_prime - 1.0};
     const Eigen::Matrix<double, 6, 6> am = added_mass(mesh, solution, kRho);
     const double k1 = am(0, 0) / (kRho * volume), k2 = am(1, 1) / (kRho * volume);
     const double kp = am(5, 5) / (kRho * inertia), dk = (am(1, 1) - am(0, 0)) / (kRho * volume);
@@ -299,11 +347,19 @@ void spheroid_case() {
     auto ord = [&](int i) {
       return m == 0 ? std::string("–") : observed_order(prev[i], now[i], h_prev, h);
     };
-    const std::string name = std::to_string(mesh.triangles.size()) + " (" +
+    const std::string name = std::to_string(solution.unknowns) + " (" +
                              std::to_string(meshes[m].stations) + " × " +
                              std::to_string(meshes[m].sectors) + ")";
-    lamb.add({name, fixed(k1, 5), percent(now[0]), ord(0), fixed(k2, 5), percent(now[1]), ord(1),
-              fixed(kp, 5), percent(now[2]), ord(2), percent(volume_ratio - 1.0), seconds(t)});
+    auto ord_source = [&](int i) {
+      return m == 0 ? std::string("–") : observed_order(prev_source[i], now_source[i], h_prev, h);
+    };
+    source.add({std::to_string(mesh.triangles.size()) + " (" + std::to_string(meshes[m].stations) + " × " +
+                    std::to_string(meshes[m].sectors) + ")",
+                percent(now_source[0]), ord_source(0), percent(now_source[1]), ord_source(1), percent(now_source[2]),
+                ord_source(2), seconds(t_source)});
+    for (int i = 0; i < 3; ++i) prev_source[i] = now_source[i];
+    lamb.add({name, fixed(k1, 5), percent(now[0], 3), ord(0), fixed(k2, 5), percent(now[1], 3), ord(1),
+              fixed(kp, 5), percent(now[2], 3), ord(2), percent(volume_ratio - 1.0), seconds(t)});
     own_volume.add(
         {name, percent(now[5]), ord(5), percent(now[6]), ord(6), percent(now[7]), ord(7)});
     munk.add({name, fixed(dk, 5), percent(now[3]), ord(3), fixed(n_coefficient, 5), percent(now[4]),
@@ -314,14 +370,42 @@ void spheroid_case() {
     h_prev = h;
     std::fflush(stdout);
   }
-  std::printf("### Lamb's coefficients (solve_radiation, added_mass)\n\n");
+  std::printf("### Lamb's coefficients (solve_radiation, added_mass; the direct formulation on quads)\n\n");
   lamb.print();
+  std::printf("### The source formulation (Hess & Smith, curvature-corrected) on the same meshes\n\n");
+  source.print();
   std::printf("### The same, against the mesh's own volume (k rho V_mesh)\n\n");
   own_volume.print();
   std::printf(
       "### Munk moment in drift (beta = 10 deg): A22 - A11, and the yaw moment integrated\n"
       "### from the double-body pressure, against -(k2 - k1) rho V u v\n\n");
   munk.print();
+
+  // At about 4000 panels, how the panels are shared between rings and sectors, and how the
+  // rings crowd at the tips (cosine_weight 1: the cosine spacing of the family above).
+  std::printf(
+      "### About 4000 panels, direct formulation: stations against sectors, and the ring spacing\n\n"
+      "w is make_prolate_spheroid's cosine_weight: x/a = -(w cos(pi s) + (1 - w)(1 - 2s)), w = 1 the\n"
+      "cosine spacing of the family above, smaller w fewer rings at the tips.\n\n");
+  Table split({"stations × sectors, w", "panels", "k1 error", "k2 error", "k′ error", "V_mesh/V − 1", "solve (s)"});
+  struct Split {
+    int stations, sectors;
+    double weight;
+  };
+  for (const Split c : {Split{64, 64, 1.0}, Split{56, 72, 1.0}, Split{50, 80, 1.0}, Split{45, 90, 1.0},
+                        Split{56, 72, 0.8}, Split{50, 80, 0.8}, Split{56, 72, 0.6}}) {
+    const TriangleMesh mesh = test::make_prolate_spheroid(a, b, c.stations, c.sectors, c.weight);
+    PanelSolution solution;
+    const double t = timed([&] { solution = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
+    const Eigen::Matrix<double, 6, 6> am = added_mass(mesh, solution, kRho);
+    split.add({std::to_string(c.stations) + " × " + std::to_string(c.sectors) + ", " + fixed(c.weight, 1),
+               std::to_string(solution.unknowns), percent(am(0, 0) / (kRho * volume) / k.k1 - 1.0, 3),
+               percent(am(1, 1) / (kRho * volume) / k.k2 - 1.0, 3),
+               percent(am(5, 5) / (kRho * inertia) / k.k_prime - 1.0, 3),
+               percent(signed_volume(mesh) / volume - 1.0, 3), seconds(t)});
+    std::fflush(stdout);
+  }
+  split.print();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -739,6 +823,85 @@ void wigley_panel_case() {
   diagnostic.print();
 }
 
+// ---------------------------------------------------------------------------------------
+// The Wigley double body: the wetted hull and its image in the rigid free surface, whose
+// in-plane added masses (surge, sway, yaw) the hull model uses. No closed form: each
+// formulation against its own Richardson limit, and against each other.
+
+void wigley_double_body_case() {
+  std::printf(
+      "## Wigley hull, double body at the design draft: A11, A22, A66 of the wetted hull\n\n"
+      "L = %.0f m, B = %.0f m, T = %.2f m, rho = %.0f kg/m^3, about (L/2, 0, T). Mesh family:\n"
+      "stations - 1 = 10n, waterlines = 4n, n = 1..5; h ~ 1/n. Three solutions of the same problem:\n"
+      "- source: solve_double_body (Hess & Smith with the images, curvature-corrected): the hull model's;\n"
+      "- plain source: the same without the correction;\n"
+      "- direct: solve_radiation (Green's identity) on the closed double body (double_body_mesh),\n"
+      "  halved: the in-plane modes of a body symmetric about the waterplane are the rigid-lid flow.\n\n",
+      kL, kB, kT, kRhoWigley);
+  std::vector<std::string> header = {"stations × waterlines (wetted panels)"};
+  const char* methods[3] = {"source", "plain source", "direct"};
+  const char* modes[3] = {"A11", "A22", "A66"};
+  const int index[3] = {0, 1, 5};
+  for (const char* mode : modes)
+    for (const char* method : methods) header.push_back(std::string(mode) + " " + method);
+  header.push_back("direct solve (s)");
+  Table values(header);
+  std::vector<std::array<double, 9>> f;
+  std::vector<double> spacing;
+  for (int n = 1; n <= 5; ++n) {
+    const TriangleMesh mesh = wigley(10 * n + 1, 4 * n);
+    const Placement<double> rest = placement_at_draft<double>(kT, 0.0, 0.0, 0.5 * kL);
+    const Eigen::Vector3d reference(0.5 * kL, 0.0, kT);
+    DoubleBodyOptions corrected, plain;
+    plain.panel.curvature_correction = false;
+    const DoubleBody a = solve_double_body(mesh, rest, reference, kRhoWigley, corrected);
+    const DoubleBody b = solve_double_body(mesh, rest, reference, kRhoWigley, plain);
+    const TriangleMesh closed = double_body_mesh(a);
+    PanelSolution direct;
+    const double t = timed([&] { direct = solve_radiation(closed, reference); });
+    const Eigen::Matrix<double, 6, 6> ad = 0.5 * added_mass(closed, direct, kRhoWigley);
+    std::array<double, 9> row{};
+    std::vector<std::string> cells = {std::to_string(10 * n + 1) + " × " + std::to_string(4 * n) + " (" +
+                                      std::to_string(a.panels.size()) + ")"};
+    for (int m = 0; m < 3; ++m) {
+      const int i = index[m];
+      const double scale = i == 5 ? 1e9 : 1e6;
+      row[3 * m] = a.added_mass(i, i), row[3 * m + 1] = b.added_mass(i, i), row[3 * m + 2] = ad(i, i);
+      for (int k = 0; k < 3; ++k) cells.push_back(fixed(row[3 * m + k] / scale, 5));
+    }
+    cells.push_back(seconds(t));
+    values.add(cells);
+    f.push_back(row);
+    spacing.push_back(1.0 / n);
+    std::fflush(stdout);
+  }
+  const std::size_t last = f.size() - 1;
+  std::vector<std::string> order = {"observed order (last three)"}, limit = {"extrapolated"},
+                           gap = {"finest / direct extrapolated − 1"};
+  std::array<double, 3> direct_limit{};
+  for (int m = 0; m < 3; ++m) {
+    const Richardson r = richardson(f[last - 2][3 * m + 2], f[last - 1][3 * m + 2], f[last][3 * m + 2],
+                                    spacing[last - 2], spacing[last - 1], spacing[last]);
+    direct_limit[m] = r.valid ? r.limit : f[last][3 * m + 2];
+  }
+  for (int m = 0; m < 3; ++m) {
+    const double scale = index[m] == 5 ? 1e9 : 1e6;
+    for (int k = 0; k < 3; ++k) {
+      const Richardson r = richardson(f[last - 2][3 * m + k], f[last - 1][3 * m + k], f[last][3 * m + k],
+                                      spacing[last - 2], spacing[last - 1], spacing[last]);
+      order.push_back(r.order_text());
+      limit.push_back(r.valid ? fixed(r.limit / scale, 5) : "–");
+      gap.push_back(percent(f[last][3 * m + k] / direct_limit[m] - 1.0));
+    }
+  }
+  for (auto* row : {&order, &limit, &gap}) {
+    row->push_back("");
+    values.add(*row);
+  }
+  std::printf("### A11, A22 in 10^6 kg, A66 in 10^9 kg m^2\n\n");
+  values.print();
+}
+
 }  // namespace
 }  // namespace dissel
 
@@ -749,7 +912,8 @@ int main(int argc, char** argv) {
       {"wing", dissel::wing_case},
       {"wigley-hydrostatics", dissel::wigley_hydrostatics_case},
       {"wigley-michell", dissel::wigley_michell_case},
-      {"wigley-panel", dissel::wigley_panel_case}};
+      {"wigley-panel", dissel::wigley_panel_case},
+      {"wigley-double-body", dissel::wigley_double_body_case}};
   for (int i = 1; i < argc; ++i) {
     const bool known =
         std::any_of(cases.begin(), cases.end(), [&](const auto& c) { return c.first == argv[i]; });

@@ -1,6 +1,7 @@
-// The source panel method against closed forms: the flat-triangle influence against its
-// own far field and derivatives, then the added mass of a sphere (1/2 rho V) and of a 6:1
-// prolate spheroid (Lamb's k1, k2, k'; methods.md) with the error under mesh refinement.
+// The panel method against closed forms: the flat-triangle influence against its own far
+// field and derivatives, then the added mass of a sphere (1/2 rho V) and of a 6:1 prolate
+// spheroid (Lamb's k1, k2, k'; methods.md) with the error under mesh refinement, for the
+// direct (Green's identity) formulation, the default, and for Hess & Smith's source one.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -26,8 +27,10 @@ const std::array<Eigen::Vector3d, 3> kTriangle = {Eigen::Vector3d(0.1, -0.2, 0.0
                                                   Eigen::Vector3d(1.0, 0.1, -0.1),
                                                   Eigen::Vector3d(0.3, 0.8, 0.2)};
 
+// The source formulation, with or without its self-term correction.
 double solve_seconds(const TriangleMesh& mesh, PanelSolution& solution, bool corrected = true) {
   PanelOptions options;
+  options.formulation = PanelFormulation::kSource;
   options.curvature_correction = corrected;
   const auto start = std::chrono::steady_clock::now();
   solution = solve_radiation(mesh, Eigen::Vector3d::Zero(), options);
@@ -129,7 +132,7 @@ TEST(PanelMeanCurvature, SphereIsOneOverRadiusAndABoxIsFlat) {
             1e-12);
 }
 
-TEST(PanelAddedMass, SphereConvergesToHalfTheDisplacedMass) {
+TEST(PanelAddedMass, SourceFormulationOnASphereConvergesToHalfTheDisplacedMass) {
   const double radius = 1.0;
   const double exact = 0.5 * kRho * 4.0 / 3.0 * kPi * radius * radius * radius;
   std::printf(
@@ -199,7 +202,7 @@ TEST(PanelAddedMass, LambCoefficientsOfTheSixToOneSpheroid) {
   EXPECT_NEAR(k.k_prime, 0.7623, 5e-5);
 }
 
-TEST(PanelAddedMass, ProlateSpheroidMatchesLamb) {
+TEST(PanelAddedMass, SourceFormulationOnAProlateSpheroidMatchesLamb) {
   const double a = 6.0, b = 1.0;
   const test::SpheroidCoefficients k = test::lamb_coefficients(a, b);
   const double volume = 4.0 / 3.0 * kPi * a * b * b;
@@ -246,6 +249,108 @@ TEST(PanelAddedMass, ProlateSpheroidMatchesLamb) {
     }
   }
   EXPECT_LT(worst, 0.02);
+}
+
+// The observed order of convergence between two meshes of spacings h1 > h2.
+double observed_order(double e1, double e2, double h1, double h2) {
+  return std::log(std::abs(e1 / e2)) / std::log(h1 / h2);
+}
+
+Eigen::Matrix<double, 6, 6> direct_added_mass(const TriangleMesh& mesh, int* unknowns = nullptr,
+                                              bool merge = true) {
+  PanelOptions options;
+  options.merge_coplanar_pairs = merge;
+  const PanelSolution solution = solve_radiation(mesh, Eigen::Vector3d::Zero(), options);
+  if (unknowns) *unknowns = solution.unknowns;
+  return added_mass(mesh, solution, kRho);
+}
+
+// Green's identity with constant-strength flat panels converges at second order to the exact
+// added mass: on the icosphere (h halves per level) the error falls four times per level,
+// where the source formulation stalls at +0.5 % (docs/convergence.md).
+TEST(PanelAddedMass, DirectFormulationOnTheIcosphereConvergesAtSecondOrder) {
+  const double exact = 0.5 * kRho * 4.0 / 3.0 * kPi;
+  std::vector<double> errors;
+  for (int level = 1; level <= 3; ++level) {
+    const TriangleMesh mesh = test::make_icosphere(1.0, level);
+    int unknowns = 0;
+    const Eigen::Matrix<double, 6, 6> a = direct_added_mass(mesh, &unknowns);
+    EXPECT_EQ(unknowns, int(mesh.triangles.size()));  // no two facets of an icosphere are coplanar
+    const double error = a(0, 0) / exact - 1.0;
+    errors.push_back(error);
+    std::printf("icosphere level %d, %zu panels: A11/(rho V/2) - 1 = %+.5f\n", level, mesh.triangles.size(), error);
+    EXPECT_LT(error, 0.0);  // the inscribed mesh is a smaller body
+    EXPECT_LT((a.diagonal().head<3>().maxCoeff() - a.diagonal().head<3>().minCoeff()), 1e-9 * exact);
+    const double rotational = a.block<3, 3>(3, 3).cwiseAbs().maxCoeff();
+    EXPECT_LT(rotational, 1e-3 * exact);
+  }
+  EXPECT_GT(observed_order(errors[0], errors[1], 2.0, 1.0), 1.9);
+  EXPECT_GT(observed_order(errors[1], errors[2], 2.0, 1.0), 1.9);
+  EXPECT_LT(std::abs(errors[2]), 0.006);
+}
+
+// The latitude-longitude sphere solved on its quadrilaterals (the coplanar pairs merged):
+// second order, A11 within 0.11 % at 2048 panels (32 x 64; 45 x 90 = 4050 panels give
+// -0.053 %, docs/convergence.md), and more accurate than the same facets solved as triangles.
+TEST(PanelAddedMass, DirectFormulationOnSphereQuadsIsWithinATenthOfAPercent) {
+  const double exact = 0.5 * kRho * 4.0 / 3.0 * kPi;
+  const TriangleMesh coarse = test::make_uv_sphere(1.0, 16, 32);
+  const TriangleMesh fine = test::make_uv_sphere(1.0, 32, 64);
+  int coarse_unknowns = 0, fine_unknowns = 0, triangle_unknowns = 0;
+  const double e_coarse = direct_added_mass(coarse, &coarse_unknowns)(0, 0) / exact - 1.0;
+  const Eigen::Matrix<double, 6, 6> a = direct_added_mass(fine, &fine_unknowns);
+  const double e_fine = a(0, 0) / exact - 1.0;
+  const double e_triangles = direct_added_mass(fine, &triangle_unknowns, false)(0, 0) / exact - 1.0;
+  std::printf("UV sphere: 512 quads %+.5f, 2048 quads %+.5f, the 3968 triangles of the latter %+.5f\n", e_coarse,
+              e_fine, e_triangles);
+  EXPECT_EQ(coarse_unknowns, 16 * 32);
+  EXPECT_EQ(fine_unknowns, 32 * 64);
+  EXPECT_EQ(triangle_unknowns, int(fine.triangles.size()));
+  EXPECT_GT(observed_order(e_coarse, e_fine, 2.0, 1.0), 1.9);
+  EXPECT_LT(std::abs(e_fine), 0.0011);
+  EXPECT_LT(std::abs(e_fine), std::abs(e_triangles));
+  // Axisymmetric about z: A11 = A22; A33 differs only by the mesh (poles on z).
+  EXPECT_NEAR(a(1, 1), a(0, 0), 1e-9 * exact);
+  EXPECT_NEAR(a(2, 2), a(0, 0), 2e-3 * exact);
+}
+
+// Lamb's coefficients of the 6:1 spheroid on the cosine-spaced quads: every error falls at
+// second order, and k2 and k' are within 0.1 % at 2160 panels (60 x 36). k1, the surge of a
+// slender body, follows the inscribed sections' missing volume (docs/convergence.md).
+TEST(PanelAddedMass, DirectFormulationOnAProlateSpheroidConvergesToLamb) {
+  const double a = 6.0, b = 1.0;
+  const test::SpheroidCoefficients k = test::lamb_coefficients(a, b);
+  const double volume = 4.0 / 3.0 * kPi * a * b * b;
+  const double inertia = volume * (a * a + b * b) / 5.0;
+  std::array<std::array<double, 3>, 2> e{};
+  int m = 0;
+  for (const int sectors : {18, 36}) {
+    const TriangleMesh mesh = test::make_prolate_spheroid(a, b, 5 * sectors / 3, sectors);
+    int unknowns = 0;
+    const Eigen::Matrix<double, 6, 6> am = direct_added_mass(mesh, &unknowns);
+    EXPECT_EQ(unknowns, (5 * sectors / 3) * sectors);
+    e[m] = {am(0, 0) / (kRho * volume) / k.k1 - 1.0, am(1, 1) / (kRho * volume) / k.k2 - 1.0,
+            am(5, 5) / (kRho * inertia) / k.k_prime - 1.0};
+    std::printf("spheroid, %d panels: k1 %+.5f k2 %+.5f k' %+.5f\n", unknowns, e[m][0], e[m][1], e[m][2]);
+    EXPECT_NEAR(am(2, 2), am(1, 1), 1e-3 * am(1, 1));
+    ++m;
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_GT(observed_order(e[0][c], e[1][c], 2.0, 1.0), 1.8) << "coefficient " << c;
+  EXPECT_LT(std::abs(e[1][0]), 0.01);
+  EXPECT_LT(std::abs(e[1][1]), 0.001);
+  EXPECT_LT(std::abs(e[1][2]), 0.001);
+}
+
+// A box's twelve facets are its six faces: merged into six panels, not diagonal-crossing pairs.
+TEST(PanelAddedMass, CoplanarPairsOfABoxMergeIntoItsFaces) {
+  const TriangleMesh box = test::make_box(2.0, 1.0, 0.5);
+  int unknowns = 0;
+  const Eigen::Matrix<double, 6, 6> a = direct_added_mass(box, &unknowns);
+  EXPECT_EQ(unknowns, 6);
+  EXPECT_GT(a(0, 0), 0.0);
+  // Thinner in z than in x: the box moving along its short side carries more fluid.
+  EXPECT_GT(a(2, 2), a(1, 1));
+  EXPECT_GT(a(1, 1), a(0, 0));
 }
 
 }  // namespace

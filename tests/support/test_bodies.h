@@ -1,9 +1,10 @@
 // Closed, outward triangle meshes of smooth bodies whose potential flow is known in closed
-// form (sphere, prolate spheroid), for the panel-method tests. Vertices lie on the exact
+// form (sphere, twice, and prolate spheroid), for the panel-method tests. Vertices lie on the exact
 // surface, so the flat panels are inscribed and the mesh volume is slightly too small.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -54,18 +55,56 @@ inline TriangleMesh make_icosphere(double radius, int subdivisions) {
   return mesh;
 }
 
+// Latitude-longitude sphere of the given radius about the origin, `bands` from pole to pole
+// at equal steps of the polar angle and `sectors` around the z axis: the two polar bands are
+// fans of triangles, every other cell a quadrilateral (an isosceles trapezoid, so planar)
+// split into two triangles along a diagonal. 2 * sectors * (bands - 1) facets, which the
+// panel method solves as sectors * bands panels when it merges the coplanar pairs. It is the
+// mesh of Capytaine's mesh_sphere (bands = ntheta, sectors = nphi).
+inline TriangleMesh make_uv_sphere(double radius, int bands, int sectors) {
+  TriangleMesh mesh;
+  mesh.vertices.push_back({0, 0, -radius});
+  for (int i = 1; i < bands; ++i) {
+    const double t = std::numbers::pi * i / bands;
+    const double z = -radius * std::cos(t), r = radius * std::sin(t);
+    for (int k = 0; k < sectors; ++k) {
+      const double phi = 2.0 * std::numbers::pi * k / sectors;
+      mesh.vertices.push_back({r * std::cos(phi), r * std::sin(phi), z});
+    }
+  }
+  mesh.vertices.push_back({0, 0, radius});
+  const int top = int(mesh.vertices.size()) - 1;
+  auto id = [&](int i, int k) { return 1 + (i - 1) * sectors + (k % sectors); };
+  for (int k = 0; k < sectors; ++k) {
+    mesh.triangles.push_back({0, id(1, k + 1), id(1, k)});
+    for (int i = 1; i + 1 < bands; ++i) {
+      mesh.triangles.push_back({id(i, k), id(i, k + 1), id(i + 1, k + 1)});
+      mesh.triangles.push_back({id(i, k), id(i + 1, k + 1), id(i + 1, k)});
+    }
+    mesh.triangles.push_back({id(bands - 1, k), id(bands - 1, k + 1), top});
+  }
+  return mesh;
+}
+
 // Prolate spheroid x^2/a^2 + (y^2 + z^2)/b^2 = 1 about the origin, axis along x. The
 // meridian is cut at equal steps of the eccentric angle t (x = -a cos t, r = b sin t),
 // which is cosine spacing in x: rings crowd toward the tips, where the curvature is
 // largest. Each tip is a single vertex with a fan of triangles (no zero-area facets).
 // `stations` intervals along the axis, `sectors` around it: 2 * sectors * (stations - 1)
 // facets.
-inline TriangleMesh make_prolate_spheroid(double a, double b, int stations, int sectors) {
+// `cosine_weight` w < 1 blends the cosine spacing with a uniform one,
+// x/a = -(w cos(pi s) + (1 - w)(1 - 2 s)) at s = i/stations: fewer rings at the tips.
+inline TriangleMesh make_prolate_spheroid(double a, double b, int stations, int sectors,
+                                          double cosine_weight = 1.0) {
   TriangleMesh mesh;
   mesh.vertices.push_back({-a, 0, 0});
   for (int i = 1; i < stations; ++i) {
-    const double t = std::numbers::pi * i / stations;
-    const double x = -a * std::cos(t), r = b * std::sin(t);
+    const double s = double(i) / stations;
+    const double xi = cosine_weight == 1.0
+                          ? -std::cos(std::numbers::pi * s)
+                          : -(cosine_weight * std::cos(std::numbers::pi * s) + (1.0 - cosine_weight) * (1.0 - 2.0 * s));
+    const double x = a * xi;
+    const double r = cosine_weight == 1.0 ? b * std::sin(std::numbers::pi * s) : b * std::sqrt(std::max(0.0, 1.0 - xi * xi));
     for (int k = 0; k < sectors; ++k) {
       const double phi = 2.0 * std::numbers::pi * k / sectors;
       mesh.vertices.push_back({x, r * std::cos(phi), r * std::sin(phi)});

@@ -180,13 +180,148 @@ Eigen::VectorXd panel_mean_curvature(const TriangleMesh& mesh, double feature_an
   return integrated.cwiseQuotient(area);
 }
 
+namespace {
+
+// A panel of solve_radiation: one facet, or two coplanar facets sharing an edge (a convex
+// quadrilateral), of one constant strength.
+struct Panel {
+  std::array<int, 2> facets = {-1, -1};
+  int count = 1;
+  std::array<SourcePanel, 2> parts;  // the exact influence: the sum over the parts
+  std::array<Eigen::Vector3d, 2> part_normals;
+  SourcePanel moments;               // the far field: the moments of the whole panel
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+  double area = 0.0;
+};
+
+// The source potential, the source-induced velocity and the double-layer potential (unit
+// dipole density along the normal, n_j . v: the solid angle over 4 pi) of a panel at p.
+struct PanelInfluence {
+  double potential = 0.0;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double dipole = 0.0;
+};
+
+PanelInfluence panel_influence(const Panel& panel, const Eigen::Vector3d& p) {
+  PanelInfluence out;
+  if ((p - panel.moments.centroid).squaredNorm() > panel.moments.far_limit_squared) {
+    const SourceInfluence f = far_from_moments(panel.moments, p);
+    out.potential = f.potential;
+    out.velocity = f.velocity;
+    out.dipole = panel.normal.dot(f.velocity);
+    return out;
+  }
+  for (int t = 0; t < panel.count; ++t) {
+    const SourceInfluence f = source_triangle_exact(panel.parts[t].triangle, p);
+    out.potential += f.potential;
+    out.velocity += f.velocity;
+    out.dipole += panel.part_normals[t].dot(f.velocity);
+  }
+  return out;
+}
+
+// Greedy pairing in facet order: each facet takes, across its longest eligible edge, an
+// unpaired neighbour in its plane (the neighbour's far vertex within 1e-5 of the shared
+// edge's length of the facet's plane, which the rounding of a float STL file keeps, normals
+// on the same side) with which it makes a strictly convex quadrilateral. The diagonal of a quad split in two is the longest edge of
+// both halves, so a split quad finds its own partner.
+std::vector<Panel> make_panels(const TriangleMesh& mesh, const std::vector<Triangle>& tris,
+                               const std::vector<Eigen::Vector3d>& normals, const PanelOptions& options) {
+  const int n = int(tris.size());
+  std::vector<int> partner(n, -1);
+  if (options.merge_coplanar_pairs) {
+    std::map<std::pair<int, int>, std::vector<int>> edge_facets;
+    for (int k = 0; k < n; ++k)
+      for (int e = 0; e < 3; ++e)
+        edge_facets[std::minmax(mesh.triangles[k][e], mesh.triangles[k][(e + 1) % 3])].push_back(k);
+    for (int k = 0; k < n; ++k) {
+      if (partner[k] >= 0) continue;
+      int best = -1;
+      double best_length = 0.0;
+      for (int e = 0; e < 3; ++e) {
+        const int a = mesh.triangles[k][e], b = mesh.triangles[k][(e + 1) % 3];
+        const auto& shared = edge_facets[std::minmax(a, b)];
+        if (shared.size() != 2) continue;
+        const int o = shared[0] == k ? shared[1] : shared[0];
+        if (partner[o] >= 0 || o == k) continue;
+        if (!(normals[k].dot(normals[o]) > 0.0)) continue;
+        // The vertices off the shared edge: c of facet k, d of facet o.
+        const int c = mesh.triangles[k][(e + 2) % 3];
+        int d = -1;
+        for (int v : mesh.triangles[o])
+          if (v != a && v != b) d = v;
+        if (d < 0) continue;
+        const Eigen::Vector3d& pa = mesh.vertices[a];
+        const Eigen::Vector3d& pb = mesh.vertices[b];
+        const Eigen::Vector3d& pc = mesh.vertices[c];
+        const Eigen::Vector3d& pd = mesh.vertices[d];
+        const double length = (pb - pa).norm();
+        if (!(std::abs(normals[k].dot(pd - pa)) <= 1e-5 * length)) continue;
+        // Convex: a and b on opposite sides of the other diagonal c-d (c and d are on
+        // opposite sides of a-b by the orientation).
+        const double side_a = (pd - pc).cross(pa - pc).dot(normals[k]);
+        const double side_b = (pd - pc).cross(pb - pc).dot(normals[k]);
+        if (!(side_a * side_b < 0.0)) continue;
+        if (length > best_length) best = o, best_length = length;
+      }
+      if (best >= 0) partner[k] = best, partner[best] = k;
+    }
+  }
+  std::vector<Panel> panels;
+  panels.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    if (partner[k] >= 0 && partner[k] < k) continue;
+    Panel panel;
+    panel.facets[0] = k;
+    panel.count = partner[k] >= 0 ? 2 : 1;
+    if (panel.count == 2) panel.facets[1] = partner[k];
+    Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+    for (int t = 0; t < panel.count; ++t) {
+      panel.parts[t] = source_panel(tris[panel.facets[t]], options.far_field_ratio);
+      panel.part_normals[t] = normals[panel.facets[t]];
+      panel.area += panel.parts[t].area;
+      weighted += panel.parts[t].area * panel.parts[t].centroid;
+    }
+    panel.centroid = weighted / panel.area;
+    // The area-weighted normal: a pair bent by rounding gets the mean of its two.
+    panel.normal = Eigen::Vector3d::Zero();
+    for (int t = 0; t < panel.count; ++t) panel.normal += panel.parts[t].area * normals[panel.facets[t]];
+    panel.normal.normalize();
+    if (panel.count == 1) {
+      panel.moments = panel.parts[0];
+    } else {
+      // The second moment about the joint centroid (parallel axes), and the far-field
+      // distance from the quadrilateral's diameter.
+      panel.moments = panel.parts[0];
+      panel.moments.area = panel.area;
+      panel.moments.centroid = panel.centroid;
+      Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+      for (int t = 0; t < 2; ++t) {
+        const Eigen::Vector3d d = panel.parts[t].centroid - panel.centroid;
+        q += panel.parts[t].second_moment + panel.parts[t].area * d * d.transpose();
+      }
+      panel.moments.second_moment = q;
+      panel.moments.second_moment_trace = q.trace();
+      double size = 0.0;
+      for (const auto& u : tris[panel.facets[0]])
+        for (const auto& v : tris[panel.facets[1]]) size = std::max(size, (u - v).norm());
+      const double limit = options.far_field_ratio * size;
+      panel.moments.far_limit_squared = limit * limit;
+    }
+    panels.push_back(panel);
+  }
+  return panels;
+}
+
+}  // namespace
+
 PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& reference_point,
                               const PanelOptions& options) {
-  const int n_panels = int(mesh.triangles.size());
-  if (n_panels == 0) throw InputError("panel mesh", "", "a closed mesh with facets", "no facets");
-  std::vector<Triangle> tris(n_panels);
-  std::vector<Eigen::Vector3d> centroids(n_panels), normals(n_panels);
-  for (int k = 0; k < n_panels; ++k) {
+  const int n_facets = int(mesh.triangles.size());
+  if (n_facets == 0) throw InputError("panel mesh", "", "a closed mesh with facets", "no facets");
+  std::vector<Triangle> tris(n_facets);
+  std::vector<Eigen::Vector3d> normals(n_facets);
+  for (int k = 0; k < n_facets; ++k) {
     tris[k] = triangle_of(mesh, k);
     const Eigen::Vector3d raw = (tris[k][1] - tris[k][0]).cross(tris[k][2] - tris[k][0]);
     const double scale = diameter(tris[k]);
@@ -194,7 +329,6 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
     if (!(raw.norm() > 1e-12 * scale * scale))
       throw InputError("panel mesh", "facet " + std::to_string(k + 1), "a non-degenerate facet",
                        "area " + std::to_string(0.5 * raw.norm()) + " m2");
-    centroids[k] = (tris[k][0] + tris[k][1] + tris[k][2]) / 3.0;
     normals[k] = raw.normalized();
   }
   // An inward mesh would silently solve the interior problem, with A of the wrong sign.
@@ -202,39 +336,66 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
     throw InputError("panel mesh", "", "outward normals (positive enclosed volume)",
                      "volume " + std::to_string(signed_volume(mesh)) + " m3");
 
+  const std::vector<Panel> panels = make_panels(mesh, tris, normals, options);
+  const int n = int(panels.size());
+  // The boundary condition dphi_j/dn = n_j on each panel.
+  Eigen::MatrixXd normal_velocity(n, 6);
+  for (int k = 0; k < n; ++k) {
+    normal_velocity.block<1, 3>(k, 0) = panels[k].normal.transpose();
+    normal_velocity.block<1, 3>(k, 3) = (panels[k].centroid - reference_point).cross(panels[k].normal).transpose();
+  }
+
   // Column j holds the influence of panel j, so the inner loop runs down a column.
-  Eigen::MatrixXd potential_influence(n_panels, n_panels);
-  Eigen::MatrixXd normal_influence(n_panels, n_panels);
-  std::vector<SourcePanel> panels(n_panels);
-  for (int k = 0; k < n_panels; ++k) panels[k] = source_panel(tris[k], options.far_field_ratio);
-  detail::parallel_for(n_panels, 0, [&](int begin, int end) {
+  Eigen::MatrixXd potential_influence(n, n);
+  Eigen::MatrixXd system(n, n);
+  const bool direct = options.formulation == PanelFormulation::kDirect;
+  detail::parallel_for(n, 0, [&](int begin, int end) {
     for (int j = begin; j < end; ++j) {
-      for (int i = 0; i < n_panels; ++i) {
-        const SourceInfluence inf = source_triangle(panels[j], centroids[i]);
+      for (int i = 0; i < n; ++i) {
+        const PanelInfluence inf = panel_influence(panels[j], panels[i].centroid);
         potential_influence(i, j) = inf.potential;
-        normal_influence(i, j) = normals[i].dot(inf.velocity);
+        system(i, j) = direct ? -inf.dipole : panels[i].normal.dot(inf.velocity);
       }
-      // The jump of the normal velocity across a source sheet is sigma; the fluid side of an
-      // outward mesh sees +sigma/2 (the exact formula gives it too, this removes round-off).
-      normal_influence(j, j) = 0.5;
+      // Direct: phi_i - (the panel's own double layer at its centroid, 1/2 on the fluid side
+      // of a flat panel) [Green's identity on the boundary]. Source: the jump of the normal
+      // velocity across a source sheet, +sigma/2 on the fluid side. Both are 1/2 exactly; the
+      // exact formulas give it too, this removes round-off.
+      system(j, j) = 0.5;
     }
   });
-  if (options.curvature_correction) {
-    // Over a paraboloidal patch z = -(k1 x^2 + k2 y^2)/2 under a panel, the normal velocity
-    // at its centre is (1/4 pi) * integral of (k1 x^2 + k2 y^2)/(2 r^3) dS, which is
-    // H/(8 pi) * integral of 1/r dS for a compact panel; the flat panel gives zero.
-    const Eigen::VectorXd curvature = panel_mean_curvature(mesh, options.feature_angle_rad);
-    for (int j = 0; j < n_panels; ++j) {
-      const double integral_inv_r = -kFourPi * potential_influence(j, j);
-      normal_influence(j, j) += curvature[j] * integral_inv_r / (2.0 * kFourPi);
-    }
-  }
 
   PanelSolution solution;
   solution.reference_point = reference_point;
-  const Eigen::MatrixXd rhs = generalised_normals(mesh, reference_point);
-  solution.source_strength = solve_dense(std::move(normal_influence), rhs, "panel method");
-  solution.potential = potential_influence * solution.source_strength;
+  solution.unknowns = n;
+  Eigen::MatrixXd panel_potential;
+  if (direct) {
+    // (1/2 I - D) phi = S dphi/dn.
+    const Eigen::MatrixXd rhs = potential_influence * normal_velocity;
+    potential_influence.resize(0, 0);
+    panel_potential = solve_dense(std::move(system), rhs, "panel method (direct formulation)");
+  } else {
+    if (options.curvature_correction) {
+      // Over a paraboloidal patch z = -(k1 x^2 + k2 y^2)/2 under a panel, the normal velocity
+      // at its centre is (1/4 pi) * integral of (k1 x^2 + k2 y^2)/(2 r^3) dS, which is
+      // H/(8 pi) * integral of 1/r dS for a compact panel; the flat panel gives zero.
+      const Eigen::VectorXd curvature = panel_mean_curvature(mesh, options.feature_angle_rad);
+      for (int j = 0; j < n; ++j) {
+        double h = 0.0;
+        for (int t = 0; t < panels[j].count; ++t) h += curvature[panels[j].facets[t]] * panels[j].parts[t].area;
+        h /= panels[j].area;
+        const double integral_inv_r = -kFourPi * potential_influence(j, j);
+        system(j, j) += h * integral_inv_r / (2.0 * kFourPi);
+      }
+    }
+    const Eigen::MatrixXd sigma = solve_dense(std::move(system), normal_velocity, "panel method");
+    panel_potential = potential_influence * sigma;
+    solution.source_strength.resize(n_facets, 6);
+    for (int k = 0; k < n; ++k)
+      for (int t = 0; t < panels[k].count; ++t) solution.source_strength.row(panels[k].facets[t]) = sigma.row(k);
+  }
+  solution.potential.resize(n_facets, 6);
+  for (int k = 0; k < n; ++k)
+    for (int t = 0; t < panels[k].count; ++t) solution.potential.row(panels[k].facets[t]) = panel_potential.row(k);
   return solution;
 }
 

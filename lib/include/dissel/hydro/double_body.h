@@ -20,6 +20,11 @@
 namespace dissel {
 
 struct DoubleBodyOptions {
+  // Of these the double body uses far_field_ratio, curvature_correction and feature_angle_rad.
+  // It is the source formulation on the triangles whatever `panel.formulation` and
+  // `panel.merge_coplanar_pairs` say: the hull model needs the fluid velocity at the
+  // centroids, which the source strengths give directly (docs/panel-method.md, "Two
+  // formulations", on what the direct one would need).
   PanelOptions panel;
   // Pieces that the waterline cut leaves smaller than this fraction of the median panel area
   // are dropped: a sliver's centroid sits on its neighbour's edge, where the collocation is

@@ -63,9 +63,13 @@ SourceInfluence source_triangle(const SourcePanel& panel, const Eigen::Vector3d&
 // pitch, yaw; rows are panels in `mesh.triangles` order. Per unit velocity, SI units:
 // phi_j in m^2/s per (m/s) for translations and m^3/s per (rad/s) for rotations.
 struct PanelSolution {
-  Eigen::MatrixXd potential;        // N x 6, phi_j at the panel centroids
-  Eigen::MatrixXd source_strength;  // N x 6, sigma_j on each panel
+  // N x 6, phi_j at the panel centroids. A triangle merged into a quadrilateral panel
+  // (PanelOptions::merge_coplanar_pairs) carries its panel's value.
+  Eigen::MatrixXd potential;
+  // N x 6, sigma_j on each triangle: the source formulation only (empty for the direct one).
+  Eigen::MatrixXd source_strength;
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();
+  int unknowns = 0;  // panels solved for: triangles, less one per merged pair
 };
 
 // The generalised normals n_j (N x 6) of the panels about `reference_point`: the
@@ -73,7 +77,28 @@ struct PanelSolution {
 Eigen::MatrixXd generalised_normals(const TriangleMesh& mesh,
                                     const Eigen::Vector3d& reference_point);
 
+// How solve_radiation sets up the boundary-integral equation (docs/panel-method.md):
+// - kDirect: Green's third identity for the potential itself (the "direct" or potential
+//   formulation of Morino and of Capytaine's default): on each panel i,
+//   phi_i / 2 - sum_{j != i} D_ij phi_j = sum_j S_ij dphi/dn_j, with D_ij the double-layer
+//   (solid-angle) influence of panel j at centroid i and S_ij its source potential. The
+//   known normal velocity enters through the source integrals only, and no self-term
+//   correction is needed: it converges at second order to the exact added mass.
+// - kSource: Hess & Smith's source distribution, sigma/2 + sum_{j != i} n_i.v_ij sigma_j
+//   = dphi/dn_i, then phi = S sigma. It is the formulation of the double body
+//   (double_body.h), which needs the velocity at the centroids; first order.
+enum class PanelFormulation { kDirect, kSource };
+
 struct PanelOptions {
+  PanelFormulation formulation = PanelFormulation::kDirect;
+  // Pairs of facets that share an edge, lie in one plane (to 1e-5 of the shared edge's
+  // length, which keeps a float STL file's quads) and form a convex quadrilateral become one
+  // panel of constant strength, collocated at its centroid:
+  // an offsets table or a UV sphere lofted into quads and split for the triangle mesh is
+  // solved on its quads again, with half the unknowns and a smaller error (a quad's centroid
+  // is a better collocation point than those of its two triangles). Facets without such a
+  // partner stay triangles.
+  bool merge_coplanar_pairs = true;
   // Panel diameters beyond which source_triangle switches to the far-field expansion.
   double far_field_ratio = kDefaultFarFieldRatio;
   // Flat panels inscribed in a curved body miss the normal velocity that the curvature of
@@ -83,17 +108,20 @@ struct PanelOptions {
   // 1/2 + H * I_self / (8 pi), with H the panel's mean curvature from the dihedral angles
   // of its edges and I_self the integral of 1/r over the panel at its centroid (the
   // leading term for a paraboloidal patch, docs/panel-method.md). false gives the plain
-  // Hess & Smith self term of exactly 1/2.
+  // Hess & Smith self term of exactly 1/2. The source formulation only: the direct one
+  // needs no correction, and ignores it.
   bool curvature_correction = true;
   // Edges whose dihedral angle exceeds this are taken as real edges of the body (chine,
   // transom, deck edge), where the flat panels are exact, and add no curvature.
   double feature_angle_rad = std::numbers::pi / 6.0;  // 30 degrees
 };
 
-// Collocation at the panel centroids, all influences evaluated with source_triangle, and
-// one dense LU factorisation (LAPACK's dgetrf, core/dense_solve.h) for the six right-hand
-// sides together.
-// Cost: N^2 influence evaluations and (2/3) N^3 flops; memory two N x N matrices.
+// Collocation at the panel centroids, all influences evaluated with source_triangle (a
+// quadrilateral panel as the sum of its two triangles, or one far-field expansion of its
+// moments), and one dense LU factorisation (LAPACK's dgetrf, core/dense_solve.h) for the six
+// right-hand sides together; the influence passes on all hardware threads.
+// Cost: N^2 influence evaluations and (2/3) N^3 flops; memory two N x N matrices, N the
+// unknowns (PanelSolution::unknowns).
 // The mesh must be closed and outward (validate_and_orient). Throws InputError for what is
 // cheap to check: no facets, degenerate facets, non-positive enclosed volume.
 PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& reference_point,
