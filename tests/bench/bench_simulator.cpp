@@ -6,6 +6,8 @@
 // Run: build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/manoeuvres.h"
 
@@ -16,7 +18,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 // step > 0: RK4 at that step, 1 s output; step = 0: dopri5 at the commands' defaults
 // (tolerances 1e-6, 0.5 s output, which bounds its steps).
 void turning(benchmark::State& state, const char* ship_file, double speed, double rudder_deg,
-             double duration, double step) {
+             double duration, double step, double tolerance = dissel::IntegratorOptions{}.relative_tolerance) {
   const dissel::SimulationModel model = dissel::build_simulation_model(
       dissel::load_ship(std::string(DISSEL_SOURCE_DIR) + "/data/ships/" + ship_file));
   dissel::ManoeuvreSetup setup;
@@ -30,6 +32,7 @@ void turning(benchmark::State& state, const char* ship_file, double speed, doubl
   } else {
     setup.integrator.method = "dopri5";
     setup.integrator.time_step_s = 0.05;
+    setup.integrator.relative_tolerance = setup.integrator.absolute_tolerance = tolerance;
   }
   setup.propeller_rps = 1.0;  // the solve is set-up cost, not the time loop's
   int evaluations = 0;
@@ -54,17 +57,21 @@ void BM_TurningKvlcc2Mmg(benchmark::State& state) {
 }
 BENCHMARK(BM_TurningKvlcc2Mmg)->Unit(benchmark::kMillisecond);
 
-// Issue 20's case: the 200 s turn at the commands' default integrator.
-void BM_TurningKvlcc2MmgDopri5_200s(benchmark::State& state) {
-  turning(state, "kvlcc2-l7.json", 1.1725, -35.0, 200.0, 0.0);
+// Issue 20's case: the 200 s turn at the commands' default integrator; the argument is the
+// tolerance's negative decimal exponent (0: the default).
+double tolerance_of(const benchmark::State& state) {
+  return state.range(0) > 0 ? std::pow(10.0, -double(state.range(0))) : dissel::IntegratorOptions{}.relative_tolerance;
 }
-BENCHMARK(BM_TurningKvlcc2MmgDopri5_200s)->Unit(benchmark::kMillisecond);
+void BM_TurningKvlcc2MmgDopri5_200s(benchmark::State& state) {
+  turning(state, "kvlcc2-l7.json", 1.1725, -35.0, 200.0, 0.0, tolerance_of(state));
+}
+BENCHMARK(BM_TurningKvlcc2MmgDopri5_200s)->Arg(0)->Arg(6)->Arg(5)->Unit(benchmark::kMillisecond);
 
 // The 5514's 600 s turn on the potential-flow hull (18 kn), after its precompute.
 void BM_Turning5514FlowDopri5_600s(benchmark::State& state) {
-  turning(state, "5514.json", 9.26, 35.0, 600.0, 0.0);
+  turning(state, "5514.json", 9.26, 35.0, 600.0, 0.0, tolerance_of(state));
 }
-BENCHMARK(BM_Turning5514FlowDopri5_600s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Turning5514FlowDopri5_600s)->Arg(0)->Arg(6)->Arg(5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

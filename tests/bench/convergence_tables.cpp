@@ -301,6 +301,7 @@ void spheroid_case() {
     const double t = timed([&] { solution = solve_radiation(mesh, Eigen::Vector3d::Zero()); });
     PanelOptions source_options;
     source_options.formulation = PanelFormulation::kSource;
+    source_options.merge_coplanar_pairs = false;  // on the facets, as the double body
     const double t_source =
         timed([&] { source_solution = solve_radiation(mesh, Eigen::Vector3d::Zero(), source_options); });
     const Eigen::Matrix<double, 6, 6> as = added_mass(mesh, source_solution, kRho);
@@ -372,7 +373,7 @@ void spheroid_case() {
   }
   std::printf("### Lamb's coefficients (solve_radiation, added_mass; the direct formulation on quads)\n\n");
   lamb.print();
-  std::printf("### The source formulation (Hess & Smith, curvature-corrected) on the same meshes\n\n");
+  std::printf("### The source formulation (Hess & Smith, curvature-corrected) on the same meshes' facets\n\n");
   source.print();
   std::printf("### The same, against the mesh's own volume (k rho V_mesh)\n\n");
   own_volume.print();

@@ -27,10 +27,12 @@ const std::array<Eigen::Vector3d, 3> kTriangle = {Eigen::Vector3d(0.1, -0.2, 0.0
                                                   Eigen::Vector3d(1.0, 0.1, -0.1),
                                                   Eigen::Vector3d(0.3, 0.8, 0.2)};
 
-// The source formulation, with or without its self-term correction.
+// The source formulation on the facets (as the double body solves it), with or without its
+// self-term correction.
 double solve_seconds(const TriangleMesh& mesh, PanelSolution& solution, bool corrected = true) {
   PanelOptions options;
   options.formulation = PanelFormulation::kSource;
+  options.merge_coplanar_pairs = false;
   options.curvature_correction = corrected;
   const auto start = std::chrono::steady_clock::now();
   solution = solve_radiation(mesh, Eigen::Vector3d::Zero(), options);

@@ -108,8 +108,9 @@ void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
         if (density == 0.0) density = 1025.0;
         const PanelSolution solution = solve_radiation(mesh, Eigen::Vector3d::Zero());
         a = added_mass(mesh, solution, density);
-        panels = int(mesh.triangles.size());
-        what = "closed body in infinite fluid";
+        panels = solution.unknowns;  // the facets, less one per coplanar pair solved as a quadrilateral
+        what = "closed body in infinite fluid (direct formulation, " + std::to_string(mesh.triangles.size()) +
+               " facets)";
       }
       if (*json) {
         nlohmann::json rows = nlohmann::json::array();

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "dissel/core/error.h"
 #include "dissel/io/atomic_file.h"
+#include "dissel/io/text.h"
 
 namespace dissel::cli {
 
@@ -35,8 +36,11 @@ void add_common(CLI::App* sub, CommonOptions& o, bool speed_required, const std:
   sub->add_option("--time-step-s", o.time_step_s,
                   "Integration step [s] (rk4's step; dopri5's first step; default 0.05)");
   sub->add_option("--integrator", o.integrator,
-                  "dopri5 (adaptive, relative and absolute tolerance 1e-6; the default) or rk4 (fixed step)")
+                  "dopri5 (adaptive, error-controlled; the default) or rk4 (fixed step)")
       ->check(CLI::IsMember({"rk4", "dopri5"}));
+  sub->add_option("--tolerance", o.tolerance,
+                  "dopri5's relative and absolute error tolerance per step (default " +
+                      format_number(IntegratorOptions{}.relative_tolerance) + ")");
   sub->add_option("--out", o.out_dir, "Folder for timeseries.csv");
   sub->add_flag("--json", o.json, "Machine-readable output");
 }
@@ -68,6 +72,14 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
   s.output_interval_s = o.output_interval_s;
   s.integrator.method = o.integrator;
   s.integrator.time_step_s = o.time_step_s;
+  if (o.tolerance) {
+    if (o.integrator != "dopri5")
+      throw InputError("command line", "--tolerance", "the adaptive integrator (--integrator dopri5)",
+                       "--integrator " + o.integrator);
+    if (!(std::isfinite(*o.tolerance) && *o.tolerance > 0.0 && *o.tolerance < 1.0))
+      throw InputError("command line", "--tolerance", "a tolerance between 0 and 1", csv_number(*o.tolerance));
+    s.integrator.relative_tolerance = s.integrator.absolute_tolerance = *o.tolerance;
+  }
   return s;
 }
 

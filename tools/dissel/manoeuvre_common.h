@@ -24,6 +24,7 @@ struct CommonOptions {
   // dopri5 at its default tolerances: every printed measure within 0.05 deg and 0.1 % of L of
   // the converged RK4 (tests/manoeuvres/step_convergence_test.cpp; docs/manoeuvres.md).
   std::string integrator = "dopri5";
+  std::optional<double> tolerance;  // dopri5's relative and absolute tolerance; unset: the library's
   std::string out_dir;
   bool json = false;
 };

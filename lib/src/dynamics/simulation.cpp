@@ -1,5 +1,7 @@
 #include "dissel/dynamics/simulation.h"
 
+#include <optional>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -86,43 +88,51 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
     c.propeller_rps = setup.propeller_rps;
     return state_derivative(model, params, state, c, ws);
   };
-  auto record = [&](double t) {
+  auto record = [&](double t, const StateVector<double>& state) {
     SimulationRecord r;
     r.time_s = t;
-    r.state = x;
-    r.rudder_order_rad = rudder.order_rad(t, x);
+    r.state = state;
+    r.rudder_order_rad = rudder.order_rad(t, state);
     Commands<double> c;
     c.rudder_order_rad = r.rudder_order_rad;
     c.propeller_rps = setup.propeller_rps;
-    state_derivative(model, params, x, c, ws, &r.forces);
+    state_derivative(model, params, state, c, ws, &r.forces);
     result.records.push_back(r);
   };
   const double out_dt = setup.output_interval_s;
   const IntegratorOptions& opt = setup.integrator;
   const bool adaptive = opt.method != "rk4";
+  // dopri5: the stages of the last attempt (for the dense output), and f(t, x) when the last
+  // accepted step's k7 is it (no break or switch at its end).
+  Dopri5Stages<StateVector<double>> stages;
+  std::optional<StateVector<double>> first_stage;
   // One attempt from (t, x) of size `step`; for dopri5 also its error test.
-  auto attempt = [&](double t0, const StateVector<double>& x0, double step, StateVector<double>& x1) {
+  auto attempt = [&](double t0, const StateVector<double>& x0, double step, StateVector<double>& x1,
+                     Dopri5Stages<StateVector<double>>* keep = nullptr, const StateVector<double>* k1 = nullptr) {
     stage_limit = std::nextafter(t0 + step, t0);
     if (!adaptive) {
       x1 = rk4_step(f, t0, x0, step);
       return AdaptiveStepResult{true, 0.0, step};
     }
-    return dopri5_step(f, t0, x0, step, opt.relative_tolerance, opt.absolute_tolerance, x1);
+    return dopri5_step(f, t0, x0, step, opt.relative_tolerance, opt.absolute_tolerance, x1, keep, k1);
   };
   // Output times as multiples of the interval (not a running sum, which drifts by rounding).
   long output_index = 0;
   double t = 0.0, h = opt.time_step_s, next_output = 0.0;
-  record(t);
+  record(t, x);
   next_output = double(++output_index) * out_dt;
   const double t_end = setup.duration_s;
   while (t < t_end - 1e-9) {
     // A time within 1e-9 s of a break is the break itself: the order there is the new one.
     if (const double brk = rudder.next_break_s(t - 1e-9); std::abs(brk - t) < 1e-9) t = brk;
-    // Land exactly on output times and break times; a step never straddles one.
-    const double target = std::min({next_output, t_end, rudder.next_break_s(t + 1e-9)});
+    // Land exactly on break times (and, for rk4, on output times); a step never straddles
+    // one. dopri5's outputs come from its dense output, so they do not bound its steps.
+    const double target =
+        std::min({adaptive ? t_end : next_output, t_end, rudder.next_break_s(t + 1e-9)});
     const double step = std::min(adaptive ? std::min(h, opt.max_step_s) : opt.time_step_s, target - t);
     StateVector<double> x_new;
-    const AdaptiveStepResult s = attempt(t, x, step, x_new);
+    const AdaptiveStepResult s =
+        attempt(t, x, step, x_new, &stages, first_stage ? &*first_stage : nullptr);
     if (adaptive) {
       h = s.next_step;
       if (!s.accepted || !x_new.allFinite()) {
@@ -136,6 +146,8 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
       }
     }
     double t_new = (target - (t + step) < 1e-9) ? target : t + step;
+    const double t_step_end = t_new;
+    const StateVector<double> x_attempted = x_new;
     // A switch inside the step: its time by Illinois regula falsi on g(t + s, x(t + s)),
     // each x(t + s) one step of size s from (t, x) with the same method, to 1e-9 s; the step
     // is then taken to the switch (g <= 0 there) and the programme switches.
@@ -164,31 +176,57 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
       x_new = x_hi;
       switched = true;
     }
+    // dopri5's outputs inside the step come from the dense output of the step as attempted
+    // (up to a switch the order was the step's, so its trajectory is the run's).
+    const StateVector<double> x_old = x;
+    const double t_old = t;
     x = x_new;
     t = t_new;
     ++result.steps;
+    if (adaptive) {
+      const bool break_at_end = std::abs(rudder.next_break_s(t - 1e-9) - t) < 1e-9;
+      if (switched || break_at_end || t != t_step_end)
+        first_stage.reset();
+      else
+        first_stage = stages.k7;
+    }
     if (const std::string why = divergence_reason(x, reference_speed); !why.empty()) {
       result.message = "the simulation diverged (" + why + ") at " + describe_state(t, x) +
                        ". Try a smaller time step, or check the ship's mass, inertia and force constants.";
       return result;
     }
+    // The output times up to the step's end (rk4 lands on them; dopri5 interpolates those
+    // inside), those before a switch with the order before it; then the end of the run when
+    // it is not on the output grid. True when the caller's stop condition ended the run.
+    auto emit_outputs = [&](bool through_end) {
+      while (next_output < t + (through_end ? 1e-9 : -1e-9)) {
+        const bool at_step_end = std::abs(next_output - t) < 1e-9;
+        const double t_out = at_step_end ? t : next_output;
+        if (at_step_end)
+          record(t, x);
+        else
+          record(t_out, dopri5_dense_output(x_old, x_attempted, t_step_end - t_old, stages,
+                                            (t_out - t_old) / (t_step_end - t_old)));
+        next_output = double(++output_index) * out_dt;
+        if (setup.stop_after && t_out < t_end - 1e-9 && setup.stop_after(result.records.back())) {
+          result.completed = true;
+          result.stopped_early = true;
+          std::ostringstream m;
+          m << "completed early at t = " << t_out << " s (the caller's stop condition)";
+          result.message = m.str();
+          return true;
+        }
+      }
+      return false;
+    };
+    if (emit_outputs(false)) return result;
     if (switched) {
       rudder.on_switch(t, x);
       result.switch_times_s.push_back(t);
       result.switch_states.push_back(x);
     }
-    if (std::abs(t - next_output) < 1e-9 || t >= t_end - 1e-9) {
-      record(t);
-      next_output = double(++output_index) * out_dt;
-      if (setup.stop_after && t < t_end - 1e-9 && setup.stop_after(result.records.back())) {
-        result.completed = true;
-        result.stopped_early = true;
-        std::ostringstream m;
-        m << "completed early at t = " << t << " s (the caller's stop condition)";
-        result.message = m.str();
-        return result;
-      }
-    }
+    if (emit_outputs(true)) return result;
+    if (t >= t_end - 1e-9 && result.records.back().time_s < t - 1e-9) record(t, x);
   }
   result.completed = true;
   result.message = "completed";
