@@ -1,7 +1,8 @@
 // The Python module `dissel` (docs/python.md): the library, not the command-line program.
-// Ships from a file or a dict; turning circles and zigzags that return the same dict as
-// `dissel turning|zigzag --json` (both are built by manoeuvres/results_json.h), plus the time
-// series as numpy arrays. Bad input raises ValueError with the message the program prints;
+// Ships from a file or a dict; hydrostatics, the equilibrium and the GZ curve with the dicts of
+// `dissel hydrostatics|equilibrium|gz --json` (geometry/hydrostatics_results.h); turning circles
+// and zigzags that return the same dict as `dissel turning|zigzag --json` (both are built by
+// manoeuvres/results_json.h), plus the time series as numpy arrays. Bad input raises ValueError with the message the program prints;
 // the runs release the GIL.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -16,6 +17,7 @@
 
 #include "dissel/core/error.h"
 #include "dissel/dynamics/model.h"
+#include "dissel/geometry/hydrostatics_results.h"
 #include "dissel/hydro/double_body_cache.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/io/text.h"
@@ -157,6 +159,57 @@ PYBIND11_MODULE(dissel, m) {
   m.def("load_ship", &load, py::arg("source"), py::arg("base_dir") = py::none(),
         "A ship from a ship file's path, or from a dict in the same schema (hull paths relative to "
         "base_dir, default the current folder). ValueError names the file or dict and the field.");
+
+  // Hydrostatics: the dicts of `dissel hydrostatics | equilibrium | gz --json`, built by
+  // geometry/hydrostatics_results.h; the argument names in ValueError are the keywords'.
+  ArgumentNames names;
+  names.source = kSource;
+  names.draft = "draft_m", names.heel = "heel_deg", names.trim = "trim_deg", names.kg = "kg_m";
+  names.displacement = "displacement_t", names.lcg = "lcg_m", names.angles = "angles_deg";
+  m.def(
+      "hydrostatics",
+      [names](const Ship& ship, std::optional<double> draft_m, double heel_deg, double trim_deg,
+              std::optional<double> kg_m) {
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          j = hydrostatics_result(ship, {draft_m, heel_deg, trim_deg, kg_m}, names);
+        }
+        return to_python(j);
+      },
+      py::arg("ship"), py::kw_only(), py::arg("draft_m") = py::none(), py::arg("heel_deg") = 0.0,
+      py::arg("trim_deg") = 0.0, py::arg("kg_m") = py::none(),
+      "Hydrostatic particulars at a draft at midships (default: the ship's), heel (+ starboard down) "
+      "and trim (+ bow down): the dict of `dissel hydrostatics --json`, GM from kg_m (default: the ship's KG).");
+  m.def(
+      "equilibrium",
+      [](const Ship& ship) {
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          j = equilibrium_result(ship);
+        }
+        return to_python(j);
+      },
+      py::arg("ship"),
+      "The free-floating sinkage, heel and trim at the ship's mass and centre of gravity: the dict of "
+      "`dissel equilibrium --json`; 'converged' is False where Newton did not meet its tolerance "
+      "(the program exits 3 there).");
+  m.def(
+      "gz",
+      [names](const Ship& ship, const std::vector<double>& angles_deg, std::optional<double> displacement_t,
+              std::optional<double> kg_m, std::optional<double> lcg_m) {
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          j = gz_result(ship, {angles_deg, displacement_t, kg_m, lcg_m}, names);
+        }
+        return to_python(j);
+      },
+      py::arg("ship"), py::kw_only(), py::arg("angles_deg") = std::vector<double>{0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60},
+      py::arg("displacement_t") = py::none(), py::arg("kg_m") = py::none(), py::arg("lcg_m") = py::none(),
+      "The GZ curve at constant displacement (default: the ship's mass), free to sink and trim: the dict of "
+      "`dissel gz --json`, one point per heel angle (default 0 to 60 deg by 5), each with its 'converged'.");
 
   m.def(
       "turning",

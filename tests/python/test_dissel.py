@@ -28,6 +28,36 @@ def without_series(result):
     return {k: v for k, v in result.items() if k != "timeseries"}
 
 
+S5514 = SOURCE / "data" / "ships" / "5514.json"
+
+
+def test_hydrostatics_equilibrium_and_gz_are_the_programs_results_to_the_last_digit():
+    ship = dissel.load_ship(S5514)
+    assert dissel.hydrostatics(ship, heel_deg=10.0, trim_deg=0.5, kg_m=7.0) == cli_json(
+        "hydrostatics", str(S5514), "--heel-deg", "10", "--trim-deg", "0.5", "--kg-m", "7")
+    eq = dissel.equilibrium(ship)
+    assert eq == cli_json("equilibrium", str(S5514))
+    assert eq["converged"] is True
+    # The free-floating ship displaces its mass (the equilibrium's own particulars).
+    assert abs(eq["displacement_t"] - eq["mass_t"]) < 1e-6 * eq["mass_t"]
+    gz = dissel.gz(ship, angles_deg=[0.0, 15.0, 30.0], kg_m=7.5)
+    assert gz == cli_json("gz", str(S5514), "--angles-deg", "0,15,30", "--kg-m", "7.5")
+    assert [p["heel_deg"] for p in gz["points"]] == pytest.approx([0.0, 15.0, 30.0], abs=1e-12)
+    assert abs(gz["points"][0]["gz_m"]) < 1e-6 and gz["points"][1]["gz_m"] > 0.0
+
+
+def test_bad_hydrostatics_arguments_raise_value_error_naming_the_keyword():
+    ship = dissel.load_ship(S5514)
+    with pytest.raises(ValueError, match="displacement_t"):
+        dissel.gz(ship, displacement_t=-1.0)
+    with pytest.raises(ValueError, match="heel_deg"):
+        dissel.hydrostatics(ship, heel_deg=float("nan"))
+    with pytest.raises(ValueError, match="draft_m"):
+        dissel.hydrostatics(ship, draft_m=0.0)
+    with pytest.raises(ValueError, match="angles_deg"):
+        dissel.gz(ship, angles_deg=[])
+
+
 def test_turning_is_the_programs_result_to_the_last_digit():
     ship = dissel.load_ship(str(KVLCC2))
     py = dissel.turning(ship, rudder_deg=35.0, speed_m_s=1.1725, duration_s=120.0)

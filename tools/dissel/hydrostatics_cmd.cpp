@@ -10,33 +10,11 @@
 #include "commands.h"
 #include "dissel/core/error.h"
 #include "dissel/geometry/hydrostatics.h"
+#include "dissel/geometry/hydrostatics_results.h"
 #include "dissel/io/ship_file.h"
 
 namespace dissel::cli {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-nlohmann::json hydrostatics_json(const Hydrostatics& h) {
-  return {{"draft_m", h.condition.draft_m},
-          {"heel_deg", h.condition.heel_rad / kDeg},
-          {"trim_deg", h.condition.trim_rad / kDeg},
-          {"draft_aft_m", h.draft_aft_m},
-          {"draft_forward_m", h.draft_forward_m},
-          {"volume_m3", h.volume_m3},
-          {"displacement_t", h.displacement_kg / 1000.0},
-          {"lcb_m", h.centre_of_buoyancy_m.x()},
-          {"tcb_m", h.centre_of_buoyancy_m.y()},
-          {"kb_m", h.centre_of_buoyancy_m.z()},
-          {"wetted_area_m2", h.wetted_area_m2},
-          {"waterplane_area_m2", h.waterplane_area_m2},
-          {"lcf_m", h.centre_of_flotation_m.x()},
-          {"tcf_m", h.centre_of_flotation_m.y()},
-          {"bm_transverse_m", h.bm_transverse_m},
-          {"bm_longitudinal_m", h.bm_longitudinal_m},
-          {"km_transverse_m", h.km_transverse_m},
-          {"km_longitudinal_m", h.km_longitudinal_m}};
-}
 
 void print_rows(const std::vector<std::pair<std::string, std::string>>& rows) {
   std::size_t width = 0;
@@ -51,36 +29,35 @@ std::string fixed(double v, int digits) {
   return s.str();
 }
 
-void print_hydrostatics(const Hydrostatics& h, std::optional<double> kg_m) {
+// The particulars of a hydrostatics_result or equilibrium_result (its keys), with GM when the
+// result has a KG.
+void print_hydrostatics(const nlohmann::json& j) {
+  auto v = [&](const char* key) { return j.at(key).get<double>(); };
   std::vector<std::pair<std::string, std::string>> rows = {
-      {"draft at midships", fixed(h.condition.draft_m, 3) + " m"},
-      {"heel (+ starboard down)", fixed(h.condition.heel_rad / kDeg, 2) + " deg"},
-      {"trim (+ bow down)", fixed(h.condition.trim_rad / kDeg, 3) + " deg"},
-      {"draft at AP / FP", fixed(h.draft_aft_m, 3) + " / " + fixed(h.draft_forward_m, 3) + " m"},
-      {"volume", fixed(h.volume_m3, 1) + " m3"},
-      {"displacement", fixed(h.displacement_kg / 1000.0, 1) + " t"},
-      {"LCB (from AP)", fixed(h.centre_of_buoyancy_m.x(), 3) + " m"},
-      {"TCB (to port)", fixed(h.centre_of_buoyancy_m.y(), 3) + " m"},
-      {"KB", fixed(h.centre_of_buoyancy_m.z(), 3) + " m"},
-      {"wetted area", fixed(h.wetted_area_m2, 1) + " m2"},
-      {"waterplane area", fixed(h.waterplane_area_m2, 1) + " m2"},
-      {"LCF (from AP)", fixed(h.centre_of_flotation_m.x(), 3) + " m"},
-      {"BM transverse", fixed(h.bm_transverse_m, 3) + " m"},
-      {"BM longitudinal", fixed(h.bm_longitudinal_m, 2) + " m"},
-      {"KM transverse", fixed(h.km_transverse_m, 3) + " m"},
-      {"KM longitudinal", fixed(h.km_longitudinal_m, 2) + " m"}};
-  if (kg_m) {
-    rows.push_back({"KG", fixed(*kg_m, 3) + " m"});
-    rows.push_back({"GM transverse", fixed(h.km_transverse_m - *kg_m, 3) + " m"});
-    rows.push_back({"GM longitudinal", fixed(h.km_longitudinal_m - *kg_m, 2) + " m"});
+      {"draft at midships", fixed(v("draft_m"), 3) + " m"},
+      {"heel (+ starboard down)", fixed(v("heel_deg"), 2) + " deg"},
+      {"trim (+ bow down)", fixed(v("trim_deg"), 3) + " deg"},
+      {"draft at AP / FP", fixed(v("draft_aft_m"), 3) + " / " + fixed(v("draft_forward_m"), 3) + " m"},
+      {"volume", fixed(v("volume_m3"), 1) + " m3"},
+      {"displacement", fixed(v("displacement_t"), 1) + " t"},
+      {"LCB (from AP)", fixed(v("lcb_m"), 3) + " m"},
+      {"TCB (to port)", fixed(v("tcb_m"), 3) + " m"},
+      {"KB", fixed(v("kb_m"), 3) + " m"},
+      {"wetted area", fixed(v("wetted_area_m2"), 1) + " m2"},
+      {"waterplane area", fixed(v("waterplane_area_m2"), 1) + " m2"},
+      {"LCF (from AP)", fixed(v("lcf_m"), 3) + " m"},
+      {"BM transverse", fixed(v("bm_transverse_m"), 3) + " m"},
+      {"BM longitudinal", fixed(v("bm_longitudinal_m"), 2) + " m"},
+      {"KM transverse", fixed(v("km_transverse_m"), 3) + " m"},
+      {"KM longitudinal", fixed(v("km_longitudinal_m"), 2) + " m"}};
+  if (j.contains("kg_m")) {
+    const double kg = v("kg_m");
+    rows.push_back({"KG", fixed(kg, 3) + " m"});
+    rows.push_back({"GM transverse", fixed(v("km_transverse_m") - kg, 3) + " m"});
+    rows.push_back({"GM longitudinal", fixed(v("km_longitudinal_m") - kg, 2) + " m"});
   }
   print_rows(rows);
 }
-
-struct Loading {
-  double mass_kg;
-  Eigen::Vector3d cog_m;
-};
 
 }  // namespace
 
@@ -138,24 +115,13 @@ void register_hydrostatics_commands(CLI::App& app,
     sub->add_flag("--json", *json, "Machine-readable output");
     actions.emplace_back(sub, [=]() {
       const Ship ship = load_ship(*ship_path);
-      const double t = draft->value_or(ship.particulars.draft_m);
-      const Hydrostatics h = compute_hydrostatics(
-          ship.hull, ship.water, {t, *heel * kDeg, *trim * kDeg, 0.5 * ship.particulars.length_pp_m},
-          ship.particulars.length_pp_m);
-      const double kg_m = kg->value_or(ship.centre_of_gravity_m.z());
+      const nlohmann::json j = hydrostatics_result(ship, {*draft, *heel, *trim, *kg});
       if (*json) {
-        nlohmann::json j = hydrostatics_json(h);
-        j["ship"] = ship.name;
-        j["kg_m"] = kg_m;
-        j["gm_transverse_m"] = h.km_transverse_m - kg_m;
-        j["gm_m"] = h.km_transverse_m - kg_m;  // the transverse GM, under its usual name
-        j["gm_longitudinal_m"] = h.km_longitudinal_m - kg_m;
-        j["density_kg_m3"] = ship.water.density_kg_m3;
         std::cout << j.dump(2) << "\n";
       } else {
         std::cout << "Hydrostatics of " << ship.name << " (" << *ship_path << "), water density "
                   << ship.water.density_kg_m3 << " kg/m3\n";
-        print_hydrostatics(h, kg_m);
+        print_hydrostatics(j);
       }
       return 0;
     });
@@ -169,34 +135,19 @@ void register_hydrostatics_commands(CLI::App& app,
     sub->add_flag("--json", *json, "Machine-readable output");
     actions.emplace_back(sub, [=]() {
       const Ship ship = load_ship(*ship_path);
-      const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, ship.mass_kg,
-                                               ship.centre_of_gravity_m, 0.5 * ship.particulars.length_pp_m,
-                                               ship.particulars.length_pp_m, ship.source_file);
+      const nlohmann::json j = equilibrium_result(ship);
       if (*json) {
-        nlohmann::json j = hydrostatics_json(eq.hydrostatics);
-        j["ship"] = ship.name;
-        j["converged"] = eq.summary.converged;
-        j["iterations"] = eq.summary.iterations;
-        j["message"] = eq.summary.message;
-        j["sinkage_draft_m"] = eq.sinkage_draft_m;
-        j["mass_t"] = ship.mass_kg / 1000.0;
-        j["lcg_m"] = ship.centre_of_gravity_m.x();
-        j["tcg_m"] = ship.centre_of_gravity_m.y();
-        j["kg_m"] = ship.centre_of_gravity_m.z();
-        j["gm_transverse_m"] = eq.gm_transverse_m;
-        j["gm_m"] = eq.gm_transverse_m;
-        j["gm_longitudinal_m"] = eq.gm_longitudinal_m;
         std::cout << j.dump(2) << "\n";
       } else {
-        std::cout << "Equilibrium of " << ship.name << ": " << eq.summary.message << " ("
-                  << eq.summary.iterations << " Newton iterations)\n";
+        std::cout << "Equilibrium of " << ship.name << ": " << j["message"].get<std::string>() << " ("
+                  << j["iterations"].get<int>() << " Newton iterations)\n";
         print_rows({{"mass", fixed(ship.mass_kg / 1000.0, 1) + " t"},
                     {"centre of gravity (LCG, TCG, KG)",
                      fixed(ship.centre_of_gravity_m.x(), 3) + ", " + fixed(ship.centre_of_gravity_m.y(), 3) +
                          ", " + fixed(ship.centre_of_gravity_m.z(), 3) + " m"}});
-        print_hydrostatics(eq.hydrostatics, ship.centre_of_gravity_m.z());
+        print_hydrostatics(j);
       }
-      return eq.summary.converged ? 0 : 3;
+      return j["converged"].get<bool>() ? 0 : 3;
     });
   }
   // --- gz
@@ -217,38 +168,21 @@ void register_hydrostatics_commands(CLI::App& app,
     actions.emplace_back(sub, [=]() {
       const std::vector<double> angles_deg = parse_angle_list(*angles, "--angles-deg");
       const Ship ship = load_ship(*ship_path);
-      double mass = ship.mass_kg;
-      if (*displacement_t) {
-        if (!(**displacement_t > 0.0))
-          throw InputError("command line", "--displacement-t", "a positive displacement in tonnes",
-                           std::to_string(**displacement_t));
-        mass = **displacement_t * 1000.0;
-      }
-      Eigen::Vector3d cog = ship.centre_of_gravity_m;
-      if (*kg) cog.z() = **kg;
-      if (*lcg) cog.x() = **lcg;
-      std::vector<double> heels;
-      for (double a : angles_deg) heels.push_back(a * kDeg);
-      const auto curve = gz_curve(ship.hull, ship.water, mass, cog, 0.5 * ship.particulars.length_pp_m,
-                                  heels, ship.source_file);
+      const nlohmann::json j = gz_result(ship, {angles_deg, *displacement_t, *kg, *lcg});
       bool all_converged = true;
-      for (const auto& p : curve) all_converged = all_converged && p.converged;
+      for (const auto& p : j["points"]) all_converged = all_converged && p["converged"].get<bool>();
       if (*json) {
-        nlohmann::json points = nlohmann::json::array();
-        for (const auto& p : curve)
-          points.push_back({{"heel_deg", p.heel_rad / kDeg}, {"gz_m", p.gz_m}, {"draft_m", p.draft_m},
-                            {"trim_deg", p.trim_rad / kDeg}, {"converged", p.converged}});
-        nlohmann::json j = {{"ship", ship.name}, {"displacement_t", mass / 1000.0}, {"kg_m", cog.z()},
-                            {"lcg_m", cog.x()}, {"points", points}};
         std::cout << j.dump(2) << "\n";
       } else {
-        std::cout << "GZ curve of " << ship.name << " at " << fixed(mass / 1000.0, 1) << " t, KG "
-                  << fixed(cog.z(), 3) << " m, LCG " << fixed(cog.x(), 3) << " m (free to sink and trim)\n";
+        std::cout << "GZ curve of " << ship.name << " at " << fixed(j["displacement_t"].get<double>(), 1) << " t, KG "
+                  << fixed(j["kg_m"].get<double>(), 3) << " m, LCG " << fixed(j["lcg_m"].get<double>(), 3)
+                  << " m (free to sink and trim)\n";
         std::cout << "  heel_deg      gz_m   draft_m  trim_deg\n";
-        for (const auto& p : curve)
-          std::cout << std::setw(10) << fixed(p.heel_rad / kDeg, 1) << std::setw(10) << fixed(p.gz_m, 4)
-                    << std::setw(10) << fixed(p.draft_m, 3) << std::setw(10) << fixed(p.trim_rad / kDeg, 3)
-                    << (p.converged ? "" : "  (not converged)") << "\n";
+        for (const auto& p : j["points"])
+          std::cout << std::setw(10) << fixed(p["heel_deg"].get<double>(), 1) << std::setw(10)
+                    << fixed(p["gz_m"].get<double>(), 4) << std::setw(10) << fixed(p["draft_m"].get<double>(), 3)
+                    << std::setw(10) << fixed(p["trim_deg"].get<double>(), 3)
+                    << (p["converged"].get<bool>() ? "" : "  (not converged)") << "\n";
       }
       return all_converged ? 0 : 3;
     });
