@@ -63,7 +63,7 @@ double positive(double v, const char* name, const char* what) {
 
 ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> speed_kn, double duration_s,
                         std::optional<double> propeller_rps, double heading_deg, const std::string& integrator,
-                        double time_step_s, double output_interval_s) {
+                        double time_step_s, double output_interval_s, std::optional<double> tolerance) {
   if (speed_m_s.has_value() == speed_kn.has_value())
     throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two",
                      speed_m_s ? "both" : "neither");
@@ -81,6 +81,14 @@ ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> s
   s.integrator.method = integrator;
   s.integrator.time_step_s = positive(time_step_s, "time_step_s", "a positive step [s]");
   s.output_interval_s = positive(output_interval_s, "output_interval_s", "a positive interval [s]");
+  if (tolerance) {
+    if (integrator != "dopri5")
+      throw InputError(kSource, "tolerance", "the adaptive integrator (integrator=\"dopri5\")",
+                       "integrator=\"" + integrator + "\"");
+    if (!(std::isfinite(*tolerance) && *tolerance > 0.0 && *tolerance < 1.0))
+      throw InputError(kSource, "tolerance", "a tolerance between 0 and 1", format_number(*tolerance));
+    s.integrator.relative_tolerance = s.integrator.absolute_tolerance = *tolerance;
+  }
   return s;
 }
 
@@ -215,10 +223,10 @@ PYBIND11_MODULE(dissel, m) {
       "turning",
       [](const Ship& ship, double rudder_deg, std::optional<double> speed_m_s, std::optional<double> speed_kn,
          double duration_s, std::optional<double> propeller_rps, double initial_heading_deg, const std::string& integrator,
-         double time_step_s, double output_interval_s) {
+         double time_step_s, double output_interval_s, std::optional<double> tolerance) {
         check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
         const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
-                                              integrator, time_step_s, output_interval_s);
+                                              integrator, time_step_s, output_interval_s, tolerance);
         return run_manoeuvre(
             ship, [&](const SimulationModel& model) { return run_turning(model, model.parameters, setup, rudder_deg * kDegree); },
             [&](const ManoeuvreRun& run) {
@@ -229,7 +237,7 @@ PYBIND11_MODULE(dissel, m) {
       py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("speed_m_s") = py::none(),
       py::arg("speed_kn") = py::none(), py::arg("duration_s") = 600.0, py::arg("propeller_rps") = py::none(),
       py::arg("initial_heading_deg") = 0.0, py::arg("integrator") = "dopri5", py::arg("time_step_s") = 0.05,
-      py::arg("output_interval_s") = 0.5,
+      py::arg("output_interval_s") = 0.5, py::arg("tolerance") = py::none(),
       "Turning circle: the dict of `dissel turning --json` (advance, transfer, tactical and steady "
       "diameter, steady heel, drift, speed loss, warnings), and 'timeseries': numpy arrays. "
       "The propeller at self-propulsion unless propeller_rps is given.");
@@ -238,12 +246,13 @@ PYBIND11_MODULE(dissel, m) {
       "zigzag",
       [](const Ship& ship, double rudder_deg, double heading_deg, std::optional<double> speed_m_s,
          std::optional<double> speed_kn, double duration_s, std::optional<double> propeller_rps,
-         double initial_heading_deg, const std::string& integrator, double time_step_s, double output_interval_s) {
+         double initial_heading_deg, const std::string& integrator, double time_step_s, double output_interval_s,
+         std::optional<double> tolerance) {
         check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
         if (!(std::isfinite(heading_deg) && std::abs(heading_deg) > 0.0))
           throw InputError(kSource, "heading_deg", "a non-zero, finite check angle [deg]", format_number(heading_deg));
         const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s, propeller_rps, initial_heading_deg,
-                                              integrator, time_step_s, output_interval_s);
+                                              integrator, time_step_s, output_interval_s, tolerance);
         return run_manoeuvre(
             ship,
             [&](const SimulationModel& model) {
@@ -259,7 +268,7 @@ PYBIND11_MODULE(dissel, m) {
       py::arg("ship"), py::kw_only(), py::arg("rudder_deg"), py::arg("heading_deg"), py::arg("speed_m_s") = py::none(),
       py::arg("speed_kn") = py::none(), py::arg("duration_s") = 300.0, py::arg("propeller_rps") = py::none(),
       py::arg("initial_heading_deg") = 0.0, py::arg("integrator") = "dopri5", py::arg("time_step_s") = 0.05,
-      py::arg("output_interval_s") = 0.5,
+      py::arg("output_interval_s") = 0.5, py::arg("tolerance") = py::none(),
       "Zigzag rudder_deg/heading_deg (positive: first turn to starboard): the dict of `dissel zigzag "
       "--json` (first and second overshoot, time to the second execute, warnings) and 'timeseries'.");
 }

@@ -8,7 +8,7 @@
 //   build/bin/convergence_tables                       every case
 //   build/bin/convergence_tables sphere wing           only the named cases
 // Cases: sphere, spheroid, wing, wigley-hydrostatics, wigley-michell, wigley-panel,
-// wigley-double-body.
+// wigley-double-body, 5514-double-body (not in the default run: about 3 minutes).
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -24,6 +25,8 @@
 
 #include "dissel/core/frames.h"
 #include "dissel/core/ship.h"
+#include "dissel/dynamics/model.h"
+#include "dissel/io/ship_file.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/geometry/mesh.h"
 #include "dissel/geometry/wigley.h"
@@ -903,6 +906,111 @@ void wigley_double_body_case() {
   values.print();
 }
 
+// ---------------------------------------------------------------------------------------
+// The 5514's double body: source and direct formulations on the hull of data/ships/5514.json
+// lofted with 13 girth points, and on the same polyhedron with every facet split in four (its
+// edge midpoints, no new geometry), so that the refinement converges to one body's added mass.
+
+TriangleMesh split_in_four(const TriangleMesh& m) {
+  TriangleMesh out;
+  out.vertices = m.vertices;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    if (const auto it = midpoint.find(key); it != midpoint.end()) return it->second;
+    out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
+    midpoint.emplace(key, int(out.vertices.size()) - 1);
+    return int(out.vertices.size()) - 1;
+  };
+  for (const auto& t : m.triangles) {
+    const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({t[1], bc, ab});
+    out.triangles.push_back({t[2], ca, bc});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+void double_body_5514_case() {
+  std::printf(
+      "## The 5514's double body: A11, A22, A66 of the wetted hull, three formulations\n\n"
+      "data/ships/5514.json with \"girth_points\": 13 (1660 wetted panels; the ship file's 25 give 3134),\n"
+      "at its free-floating rest, about the hull-frame origin; then every hull facet split in four at its\n"
+      "edge midpoints (the same polyhedron). source: solve_double_body, curvature-corrected (the hull\n"
+      "model's); plain: without the correction; direct: solve_radiation on the closed double body, halved.\n\n");
+  std::string text;
+  {
+    std::FILE* f = std::fopen(DISSEL_SOURCE_DIR "/data/ships/5514.json", "rb");
+    if (!f) {
+      std::printf("cannot read data/ships/5514.json\n\n");
+      return;
+    }
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+    std::fclose(f);
+  }
+  const std::string key = "\"girth_points\": 25";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) {
+    std::printf("data/ships/5514.json no longer has \"girth_points\": 25; case skipped\n\n");
+    return;
+  }
+  text.replace(at, key.size(), "\"girth_points\": 13");
+  const Ship ship = parse_ship_text(text, "5514.json (13 girth points)", DISSEL_SOURCE_DIR "/data/ships");
+  Ship plain_ship = ship;
+  plain_ship.forces.hull.model = "none";
+  const Placement<double> rest = rest_placement(build_simulation_model(plain_ship));
+  std::vector<std::string> header = {"hull facets (wetted panels)"};
+  const char* methods[3] = {"source", "plain source", "direct"};
+  const char* modes[3] = {"A11", "A22", "A66"};
+  const int index[3] = {0, 1, 5};
+  for (const char* mode : modes)
+    for (const char* method : methods) header.push_back(std::string(mode) + " " + method);
+  header.push_back("direct unknowns");
+  header.push_back("direct solve (s)");
+  Table values(header);
+  std::vector<std::array<double, 9>> f;
+  TriangleMesh hull = ship.hull;
+  for (int level = 0; level <= 1; ++level) {
+    if (level == 1) hull = split_in_four(hull);
+    DoubleBodyOptions corrected, plain;
+    plain.panel.curvature_correction = false;
+    const DoubleBody a = solve_double_body(hull, rest, Eigen::Vector3d::Zero(), 1025.0, corrected);
+    const DoubleBody b = solve_double_body(hull, rest, Eigen::Vector3d::Zero(), 1025.0, plain);
+    const TriangleMesh closed = double_body_mesh(a);
+    PanelSolution direct;
+    const double t = timed([&] { direct = solve_radiation(closed, a.reference_point); });
+    const Eigen::Matrix<double, 6, 6> ad = 0.5 * added_mass(closed, direct, 1025.0);
+    std::array<double, 9> row{};
+    std::vector<std::string> cells = {std::to_string(hull.triangles.size()) + " (" + std::to_string(a.panels.size()) + ")"};
+    for (int m = 0; m < 3; ++m) {
+      const int i = index[m];
+      const double scale = i == 5 ? 1e10 : 1e6;
+      row[3 * m] = a.added_mass(i, i), row[3 * m + 1] = b.added_mass(i, i), row[3 * m + 2] = ad(i, i);
+      for (int k = 0; k < 3; ++k) cells.push_back(fixed(row[3 * m + k] / scale, 4));
+    }
+    cells.push_back(std::to_string(direct.unknowns));
+    cells.push_back(seconds(t));
+    values.add(cells);
+    f.push_back(row);
+    std::fflush(stdout);
+  }
+  std::vector<std::string> change = {"change on splitting"}, gap = {"split: / direct − 1"};
+  for (int m = 0; m < 3; ++m)
+    for (int k = 0; k < 3; ++k) {
+      change.push_back(percent(f[1][3 * m + k] / f[0][3 * m + k] - 1.0));
+      gap.push_back(percent(f[1][3 * m + k] / f[1][3 * m + 2] - 1.0));
+    }
+  for (auto* row : {&change, &gap}) {
+    row->push_back("");
+    row->push_back("");
+    values.add(*row);
+  }
+  std::printf("### A11, A22 in 10^6 kg, A66 in 10^10 kg m^2\n\n");
+  values.print();
+}
+
 }  // namespace
 }  // namespace dissel
 
@@ -914,7 +1022,8 @@ int main(int argc, char** argv) {
       {"wigley-hydrostatics", dissel::wigley_hydrostatics_case},
       {"wigley-michell", dissel::wigley_michell_case},
       {"wigley-panel", dissel::wigley_panel_case},
-      {"wigley-double-body", dissel::wigley_double_body_case}};
+      {"wigley-double-body", dissel::wigley_double_body_case},
+      {"5514-double-body", dissel::double_body_5514_case}};
   for (int i = 1; i < argc; ++i) {
     const bool known =
         std::any_of(cases.begin(), cases.end(), [&](const auto& c) { return c.first == argv[i]; });
@@ -928,7 +1037,7 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   for (const auto& [name, run] : cases) {
     const bool selected =
-        argc == 1 || std::any_of(argv + 1, argv + argc, [&](const char* a) { return name == a; });
+        (argc == 1 && name != "5514-double-body") || std::any_of(argv + 1, argv + argc, [&](const char* a) { return name == a; });
     if (!selected) continue;
     const auto case_start = std::chrono::steady_clock::now();
     run();

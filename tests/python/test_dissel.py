@@ -76,6 +76,18 @@ def test_zigzag_is_the_programs_result_to_the_last_digit():
     assert py["first_overshoot_deg"] > 0.0
 
 
+def test_the_tolerance_is_the_programs_flag():
+    ship = dissel.load_ship(KVLCC2)
+    py = dissel.zigzag(ship, rudder_deg=10.0, heading_deg=10.0, speed_m_s=1.1725, duration_s=80.0, tolerance=1e-5)
+    cli = cli_json("zigzag", str(KVLCC2), "--rudder-deg", "10", "--heading-deg", "10", "--speed-m-s", "1.1725",
+                   "--duration-s", "80", "--tolerance", "1e-5")
+    assert without_series(py) == cli
+    with pytest.raises(ValueError, match="tolerance"):
+        dissel.turning(ship, rudder_deg=35.0, speed_m_s=1.1725, integrator="rk4", tolerance=1e-6)
+    with pytest.raises(ValueError, match="tolerance"):
+        dissel.turning(ship, rudder_deg=35.0, speed_m_s=1.1725, tolerance=0.0)
+
+
 def test_a_ship_dict_gives_the_same_ship_as_its_file():
     with open(KVLCC2) as f:
         d = json.load(f)
