@@ -19,6 +19,7 @@
 #include "dissel/dynamics/model.h"
 #include "dissel/geometry/hydrostatics_results.h"
 #include "dissel/hydro/double_body_cache.h"
+#include "dissel/io/case_file.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/io/text.h"
 #include "dissel/manoeuvres/manoeuvres.h"
@@ -218,6 +219,35 @@ PYBIND11_MODULE(dissel, m) {
       py::arg("displacement_t") = py::none(), py::arg("kg_m") = py::none(), py::arg("lcg_m") = py::none(),
       "The GZ curve at constant displacement (default: the ship's mass), free to sink and trim: the dict of "
       "`dissel gz --json`, one point per heel angle (default 0 to 60 deg by 5), each with its 'converged'.");
+
+  m.def(
+      "simulate",
+      [](const Ship& ship, const std::vector<double>& rudder_time_s, const std::vector<double>& rudder_deg,
+         std::optional<double> speed_m_s, std::optional<double> speed_kn, std::optional<double> duration_s,
+         std::optional<double> propeller_rps, double initial_heading_deg, const std::string& integrator,
+         double time_step_s, double output_interval_s, std::optional<double> tolerance) {
+        const RudderHistory h = checked_rudder_history(kSource, rudder_time_s, rudder_deg, "rudder_time_s", "rudder_deg");
+        for (std::size_t i = 0; i < rudder_deg.size(); ++i)
+          check_rudder_order(ship, rudder_deg[i], kSource, "rudder_deg[" + std::to_string(i) + "]");
+        const ManoeuvreSetup setup = setup_of(speed_m_s, speed_kn, duration_s.value_or(h.time_s.back()), propeller_rps,
+                                              initial_heading_deg, integrator, time_step_s, output_interval_s, tolerance);
+        if (setup.duration_s / setup.output_interval_s > kMaxOutputSamples)
+          throw InputError(kSource, "output_interval_s", "at most 1e6 output samples",
+                           format_number(setup.duration_s / setup.output_interval_s));
+        return run_manoeuvre(
+            ship,
+            [&](const SimulationModel& model) {
+              return run_rudder_history(model, model.parameters, setup, h.time_s, h.angle_rad);
+            },
+            [&](const ManoeuvreRun& run) { return simulation_result_json(ship, setup, run); });
+      },
+      py::arg("ship"), py::kw_only(), py::arg("rudder_time_s"), py::arg("rudder_deg"), py::arg("speed_m_s") = py::none(),
+      py::arg("speed_kn") = py::none(), py::arg("duration_s") = py::none(), py::arg("propeller_rps") = py::none(),
+      py::arg("initial_heading_deg") = 0.0, py::arg("integrator") = "dopri5", py::arg("time_step_s") = 0.05,
+      py::arg("output_interval_s") = 0.5, py::arg("tolerance") = py::none(),
+      "A run under rudder orders to the steering gear (times from t = 0 strictly increasing, angles in deg, "
+      "positive to starboard; the rudder starts at the first angle): the dict of `dissel simulate --json` "
+      "without its files' keys, and 'timeseries'. duration_s defaults to the last time.");
 
   m.def(
       "turning",

@@ -177,9 +177,12 @@ TEST_F(CliTest, CaseFileWithUnknownKeyNamesItsJsonPath) {
 TEST_F(CliTest, CaseFileRejectsFlagsItSetsItself) {
   write_text(dir_ / "case.json", wigley_case(R"(, "initial": {"speed_kn": 10},
       "rudder": {"turning": {"angle_deg": 20, "execute_s": 5}}, "duration_s": 60})"));
-  const Result r = dissel("simulate case.json --out out --speed-kn 12");
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("--speed-kn"), std::string::npos) << r.err;
+  for (const std::string flag : {"--speed-kn 12", "--tolerance 1e-5"}) {
+    const Result r = dissel("simulate case.json --out out " + flag);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(flag.substr(0, flag.find(' '))), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << flag;
+  }
 }
 
 // --- every flag and every rudder order checked (a rudder order beyond the stop is refused,

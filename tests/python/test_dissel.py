@@ -76,6 +76,33 @@ def test_zigzag_is_the_programs_result_to_the_last_digit():
     assert py["first_overshoot_deg"] > 0.0
 
 
+def test_simulate_is_the_programs_result_to_the_last_digit(tmp_path):
+    ship = dissel.load_ship(KVLCC2)
+    times, angles = [0.0, 5.0, 7.0, 30.0, 32.0, 60.0], [0.0, 0.0, 20.0, 20.0, -10.0, -10.0]
+    py = dissel.simulate(ship, rudder_time_s=times, rudder_deg=angles, speed_m_s=1.1725)
+    csv = tmp_path / "rudder.csv"
+    csv.write_text("time_s,rudder_deg\n" + "".join(f"{t!r},{a!r}\n" for t, a in zip(times, angles)))
+    cli = cli_json("simulate", str(KVLCC2), "--rudder-csv", str(csv), "--speed-m-s", "1.1725",
+                   "--out", str(tmp_path / "out"))
+    files = ("ship_file", "case_file", "rudder", "timeseries_csv")
+    assert without_series(py) == {k: v for k, v in cli.items() if k not in files}
+    assert py["duration_s"] == 60.0 and py["timeseries"]["time_s"][-1] == 60.0
+    # The rudder follows the orders: at 20 deg by 30 s, on its way to -10 deg after 32 s.
+    ts = py["timeseries"]
+    assert abs(ts["rudder_deg"][np.searchsorted(ts["time_s"], 30.0)] - 20.0) < 1e-6
+    assert py["final"]["rudder_deg"] == pytest.approx(-10.0, abs=1e-6)
+
+
+def test_a_bad_rudder_history_names_the_point():
+    ship = dissel.load_ship(KVLCC2)
+    with pytest.raises(ValueError, match=r"rudder_time_s\[2\]"):
+        dissel.simulate(ship, rudder_time_s=[0.0, 5.0, 5.0], rudder_deg=[0.0, 10.0, 10.0], speed_m_s=1.0)
+    with pytest.raises(ValueError, match="rudder_deg"):
+        dissel.simulate(ship, rudder_time_s=[0.0, 5.0], rudder_deg=[0.0], speed_m_s=1.0)
+    with pytest.raises(ValueError, match=r"rudder_deg\[1\]"):
+        dissel.simulate(ship, rudder_time_s=[0.0, 5.0], rudder_deg=[0.0, 80.0], speed_m_s=1.0)
+
+
 def test_the_tolerance_is_the_programs_flag():
     ship = dissel.load_ship(KVLCC2)
     py = dissel.zigzag(ship, rudder_deg=10.0, heading_deg=10.0, speed_m_s=1.1725, duration_s=80.0, tolerance=1e-5)

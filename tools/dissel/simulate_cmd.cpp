@@ -18,6 +18,7 @@
 #include "dissel/io/case_file.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/manoeuvres/results_json.h"
 #include "manoeuvre_common.h"
 
 namespace dissel::cli {
@@ -64,30 +65,11 @@ void report(const Ship& ship, const ManoeuvreSetup& setup, const ManoeuvreRun& r
   const auto& x = last.state;
   const std::string csv = out_dir + "/timeseries.csv";
   if (json) {
-    Json j = {{"ship", ship.name},
-              {"ship_file", what.ship_file},
-              {"case_file", what.case_file.empty() ? Json(nullptr) : Json(what.case_file)},
-              {"rudder", what.rudder_kind},
-              {"approach_speed_m_s", setup.approach_speed_m_s},
-              {"propeller_rps", run.propeller_rps},
-              {"propeller_rps_solved", run.propeller_rps_solved},
-              {"integrator", setup.integrator.method},
-              {"duration_s", last.time_s},
-              {"samples", run.result.records.size()},
-              {"steps", run.result.steps},
-              {"rejected_steps", run.result.rejected_steps},
-              {"rhs_evaluations", run.result.rhs_evaluations},
-              {"timeseries_csv", csv},
-              {"final",
-               {{"time_s", last.time_s},
-                {"x_m", x(kX)},
-                {"y_m", x(kY)},
-                {"heading_deg", x(kYaw) / kDeg},
-                {"u_m_s", x(kU)},
-                {"v_m_s", x(kV)},
-                {"r_deg_s", x(kR) / kDeg},
-                {"roll_deg", x(kRoll) / kDeg},
-                {"rudder_deg", x(kRudder) / kDeg}}}};
+    Json j = simulation_result_json(ship, setup, run);
+    j["ship_file"] = what.ship_file;
+    j["case_file"] = what.case_file.empty() ? Json(nullptr) : Json(what.case_file);
+    j["rudder"] = what.rudder_kind;
+    j["timeseries_csv"] = csv;
     if (what.turning) {
       const TurningMeasures& m = *what.turning;
       j["turning"] = {{"advance_m", optional_json(m.advance_m)},
@@ -203,7 +185,8 @@ void register_simulate_commands(CLI::App& app, std::vector<std::pair<CLI::App*, 
   const std::vector<std::string> run_flags = {
       "--speed-kn",    "--speed-m-s",           "--propeller-rps",
       "--duration-s",  "--initial-heading-deg", "--output-interval-s",
-      "--time-step-s", "--integrator",          "--rudder-csv"};
+      "--time-step-s", "--integrator",          "--tolerance",
+      "--rudder-csv"};
   actions.emplace_back(sub, [=]() {
     if (is_case_file(o->ship_path)) {
       for (const std::string& flag : run_flags)

@@ -224,6 +224,18 @@ RudderHistory read_rudder_csv(const std::string& path) {
   return checked_history(path, t, a, at("time_s"), at("rudder_deg"), "");
 }
 
+RudderHistory checked_rudder_history(const std::string& source, const std::vector<double>& time_s,
+                                     const std::vector<double>& angle_deg, const std::string& time_name,
+                                     const std::string& angle_name) {
+  if (time_s.size() != angle_deg.size())
+    throw InputError(source, angle_name, "one angle per time (" + std::to_string(time_s.size()) + ")",
+                     std::to_string(angle_deg.size()) + " angles");
+  auto at = [](const std::string& name) {
+    return [name](std::size_t i) { return name + "[" + std::to_string(i) + "]"; };
+  };
+  return checked_history(source, time_s, angle_deg, at(time_name), at(angle_name), time_name);
+}
+
 const char* rudder_name(SimulationCase::Rudder rudder) {
   switch (rudder) {
     case SimulationCase::Rudder::kCsv:

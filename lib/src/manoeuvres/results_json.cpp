@@ -18,6 +18,31 @@ nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
 
 }  // namespace
 
+nlohmann::json simulation_result_json(const Ship& ship, const ManoeuvreSetup& setup, const ManoeuvreRun& run) {
+  const SimulationRecord& last = run.result.records.back();
+  const auto& x = last.state;
+  return {{"ship", ship.name},
+          {"approach_speed_m_s", setup.approach_speed_m_s},
+          {"propeller_rps", run.propeller_rps},
+          {"propeller_rps_solved", run.propeller_rps_solved},
+          {"integrator", setup.integrator.method},
+          {"duration_s", last.time_s},
+          {"samples", run.result.records.size()},
+          {"steps", run.result.steps},
+          {"rejected_steps", run.result.rejected_steps},
+          {"rhs_evaluations", run.result.rhs_evaluations},
+          {"final",
+           {{"time_s", last.time_s},
+            {"x_m", x(kX)},
+            {"y_m", x(kY)},
+            {"heading_deg", x(kYaw) / kDegree},
+            {"u_m_s", x(kU)},
+            {"v_m_s", x(kV)},
+            {"r_deg_s", x(kR) / kDegree},
+            {"roll_deg", x(kRoll) / kDegree},
+            {"rudder_deg", x(kRudder) / kDegree}}}};
+}
+
 nlohmann::json turning_result_json(const Ship& ship, double rudder_deg, const ManoeuvreSetup& setup,
                                    const ManoeuvreRun& run, const TurningMeasures& m) {
   const double lpp = ship.particulars.length_pp_m;

@@ -41,6 +41,13 @@ struct RudderHistory {
 // InputError(path, "line L, column time_s", ...) for a value that breaks the rules above.
 RudderHistory read_rudder_csv(const std::string& path);
 
+// The same checks on a history given as two lists (the Python module's arrays): InputError
+// (source, "time_name[i]" or "angle_name[i]", ...) naming the point from 0, and for lists of
+// different lengths.
+RudderHistory checked_rudder_history(const std::string& source, const std::vector<double>& time_s,
+                                     const std::vector<double>& angle_deg, const std::string& time_name,
+                                     const std::string& angle_name);
+
 // A case file, read and checked.
 struct SimulationCase {
   std::string path;       // the case file

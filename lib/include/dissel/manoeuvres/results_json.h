@@ -21,6 +21,10 @@ nlohmann::json turning_result_json(const Ship& ship, double rudder_deg, const Ma
 nlohmann::json zigzag_result_json(const Ship& ship, double rudder_deg, double heading_deg, const ManoeuvreSetup& setup,
                                   const ManoeuvreRun& run, const ZigzagMeasures& measures);
 
+// A run under a rudder history (`dissel simulate --json` prints these keys and adds its
+// files'): the ship, the approach and propeller, the integrator's counts and the final state.
+nlohmann::json simulation_result_json(const Ship& ship, const ManoeuvreSetup& setup, const ManoeuvreRun& run);
+
 // A rudder order beyond the rudder's stop (rudders[0].max_angle_deg, the steering gear's
 // limit) is refused, not run at the stop: a run would otherwise report an angle it did not
 // apply. InputError(source, where, "a rudder angle within the rudder's stop, |angle| <= S deg
