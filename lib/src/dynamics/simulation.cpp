@@ -1,9 +1,8 @@
 #include "dissel/dynamics/simulation.h"
 
-#include <optional>
-
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "dissel/core/error.h"
