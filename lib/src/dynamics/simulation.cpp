@@ -184,7 +184,7 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
     ++result.steps;
     if (adaptive) {
       const bool break_at_end = std::abs(rudder.next_break_s(t - 1e-9) - t) < 1e-9;
-      if (switched || break_at_end || t != t_step_end)
+      if (switched || break_at_end)
         first_stage.reset();
       else
         first_stage = stages.k7;

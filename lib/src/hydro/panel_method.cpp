@@ -189,9 +189,10 @@ struct Panel {
   int count = 1;
   std::array<SourcePanel, 2> parts;  // the exact influence: the sum over the parts
   std::array<Eigen::Vector3d, 2> part_normals;
-  SourcePanel moments;               // the far field: the moments of the whole panel
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
-  double area = 0.0;
+  // The far field: the moments of the whole panel, whose centroid is the collocation point
+  // and whose area is the panel's.
+  SourcePanel moments;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
 // The source potential, the source-induced velocity and the double-layer potential (unit
@@ -223,8 +224,8 @@ PanelInfluence panel_influence(const Panel& panel, const Eigen::Vector3d& p) {
 // Greedy pairing in facet order: each facet takes, across its longest eligible edge, an
 // unpaired neighbour in its plane (the neighbour's far vertex within 1e-5 of the shared
 // edge's length of the facet's plane, which the rounding of a float STL file keeps, normals
-// on the same side) with which it makes a strictly convex quadrilateral. The diagonal of a quad split in two is the longest edge of
-// both halves, so a split quad finds its own partner.
+// on the same side) with which it makes a strictly convex quadrilateral. The diagonal of a
+// quad split in two is the longest edge of both halves, so a split quad finds its own partner.
 std::vector<Panel> make_panels(const TriangleMesh& mesh, const std::vector<Triangle>& tris,
                                const std::vector<Eigen::Vector3d>& normals, const PanelOptions& options) {
   const int n = int(tris.size());
@@ -275,29 +276,26 @@ std::vector<Panel> make_panels(const TriangleMesh& mesh, const std::vector<Trian
     panel.facets[0] = k;
     panel.count = partner[k] >= 0 ? 2 : 1;
     if (panel.count == 2) panel.facets[1] = partner[k];
+    // The area-weighted centroid and normal (a pair bent by rounding gets the mean of its two).
+    double area = 0.0;
     Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
     for (int t = 0; t < panel.count; ++t) {
       panel.parts[t] = source_panel(tris[panel.facets[t]], options.far_field_ratio);
       panel.part_normals[t] = normals[panel.facets[t]];
-      panel.area += panel.parts[t].area;
+      area += panel.parts[t].area;
       weighted += panel.parts[t].area * panel.parts[t].centroid;
+      panel.normal += panel.parts[t].area * panel.part_normals[t];
     }
-    panel.centroid = weighted / panel.area;
-    // The area-weighted normal: a pair bent by rounding gets the mean of its two.
-    panel.normal = Eigen::Vector3d::Zero();
-    for (int t = 0; t < panel.count; ++t) panel.normal += panel.parts[t].area * normals[panel.facets[t]];
     panel.normal.normalize();
-    if (panel.count == 1) {
-      panel.moments = panel.parts[0];
-    } else {
+    panel.moments = panel.parts[0];
+    if (panel.count == 2) {
       // The second moment about the joint centroid (parallel axes), and the far-field
       // distance from the quadrilateral's diameter.
-      panel.moments = panel.parts[0];
-      panel.moments.area = panel.area;
-      panel.moments.centroid = panel.centroid;
+      panel.moments.area = area;
+      panel.moments.centroid = weighted / area;
       Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
       for (int t = 0; t < 2; ++t) {
-        const Eigen::Vector3d d = panel.parts[t].centroid - panel.centroid;
+        const Eigen::Vector3d d = panel.parts[t].centroid - panel.moments.centroid;
         q += panel.parts[t].second_moment + panel.parts[t].area * d * d.transpose();
       }
       panel.moments.second_moment = q;
@@ -342,7 +340,8 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
   Eigen::MatrixXd normal_velocity(n, 6);
   for (int k = 0; k < n; ++k) {
     normal_velocity.block<1, 3>(k, 0) = panels[k].normal.transpose();
-    normal_velocity.block<1, 3>(k, 3) = (panels[k].centroid - reference_point).cross(panels[k].normal).transpose();
+    normal_velocity.block<1, 3>(k, 3) =
+        (panels[k].moments.centroid - reference_point).cross(panels[k].normal).transpose();
   }
 
   // Column j holds the influence of panel j, so the inner loop runs down a column.
@@ -352,7 +351,7 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
   detail::parallel_for(n, 0, [&](int begin, int end) {
     for (int j = begin; j < end; ++j) {
       for (int i = 0; i < n; ++i) {
-        const PanelInfluence inf = panel_influence(panels[j], panels[i].centroid);
+        const PanelInfluence inf = panel_influence(panels[j], panels[i].moments.centroid);
         potential_influence(i, j) = inf.potential;
         system(i, j) = direct ? -inf.dipole : panels[i].normal.dot(inf.velocity);
       }
@@ -364,6 +363,13 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
     }
   });
 
+  // A per-panel matrix as one row per facet (a merged pair's two facets share its row).
+  auto per_facet = [&](const Eigen::MatrixXd& rows) {
+    Eigen::MatrixXd out(n_facets, rows.cols());
+    for (int k = 0; k < n; ++k)
+      for (int t = 0; t < panels[k].count; ++t) out.row(panels[k].facets[t]) = rows.row(k);
+    return out;
+  };
   PanelSolution solution;
   solution.reference_point = reference_point;
   solution.unknowns = n;
@@ -382,20 +388,16 @@ PanelSolution solve_radiation(const TriangleMesh& mesh, const Eigen::Vector3d& r
       for (int j = 0; j < n; ++j) {
         double h = 0.0;
         for (int t = 0; t < panels[j].count; ++t) h += curvature[panels[j].facets[t]] * panels[j].parts[t].area;
-        h /= panels[j].area;
+        h /= panels[j].moments.area;
         const double integral_inv_r = -kFourPi * potential_influence(j, j);
         system(j, j) += h * integral_inv_r / (2.0 * kFourPi);
       }
     }
     const Eigen::MatrixXd sigma = solve_dense(std::move(system), normal_velocity, "panel method");
     panel_potential = potential_influence * sigma;
-    solution.source_strength.resize(n_facets, 6);
-    for (int k = 0; k < n; ++k)
-      for (int t = 0; t < panels[k].count; ++t) solution.source_strength.row(panels[k].facets[t]) = sigma.row(k);
+    solution.source_strength = per_facet(sigma);
   }
-  solution.potential.resize(n_facets, 6);
-  for (int k = 0; k < n; ++k)
-    for (int t = 0; t < panels[k].count; ++t) solution.potential.row(panels[k].facets[t]) = panel_potential.row(k);
+  solution.potential = per_facet(panel_potential);
   return solution;
 }
 
