@@ -7,10 +7,12 @@
 // At forward speed, with the declared heave and pitch damping at zero and the computed wave
 // radiation damping (forces.radiation_damping) in its place, the heave and roll swings of a
 // straight run and of a 20 deg turn at 18 kn do not grow over 600 s (docs/forward-model.md;
-// before, the heave swing grew from 0.34 m to 3.9 m in the turn). And the shipped
-// (calibrated) 5514 in 35 deg turns at 24 and 30 kn settles to a steady heel: before the steady
-// Kirchhoff terms were kept to the double body's rigid motions (surge, sway, yaw), it rolled
-// in a limit cycle there, 12 deg and 29 deg of swing over the last 100 s.
+// before, the heave swing grew from 0.34 m to 3.9 m in the turn). And the calibrated 5514
+// without any declared damping, in 35 deg turns at 24 and 30 kn, settles to a steady heel:
+// before the steady Kirchhoff terms were kept to the double body's rigid motions (surge, sway,
+// yaw), the shipped ship rolled in a limit cycle there, 12 deg and 29 deg of swing over the
+// last 100 s; before the roll rate entered the hull's lift, the 30 kn turn grew without the
+// declared roll damping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -130,8 +132,14 @@ TEST(Energy, Flow5514AtSpeedHeaveAndRollSwingsDoNotGrowWithoutDeclaredVerticalDa
   }
 }
 
-TEST(Energy, Flow5514SettlesToASteadyHeelIn35DegreeTurnsAt24And30Knots) {
-  const Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
+TEST(Energy, Flow5514SettlesToASteadyHeelIn35DegreeTurnsAt24And30KnotsWithoutDeclaredDamping) {
+  // With no declared damping at all: the roll damping that settles the turn is the computed
+  // one, the lift of the hull's centreplane in roll at forward speed (and the radiation
+  // damping). The shipped 8 % of critical in roll is a named viscous extra, not what keeps
+  // the ship upright (before the roll rate entered the lift, the 30 kn turn grew without it).
+  Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
+  ship.forces.roll_damping = {};
+  ship.forces.vertical_damping = {};
   const SimulationModel m = build_simulation_model(ship);
   for (double knots : {24.0, 30.0}) {
     ManoeuvreSetup setup;

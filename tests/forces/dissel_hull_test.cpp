@@ -253,6 +253,38 @@ TEST(DisselHull, CentreplaneLiftInDriftIsJonesSlenderWingLift) {
             1e-3 * plain.added_mass()(1, 1) * u * u);
 }
 
+TEST(DisselHull, CentreplaneLiftInRollIsSlenderBodyRollDamping) {
+  // A roll rate p about the spheroid's axis (G on the waterplane) moves a centreplane point
+  // at depth s laterally at p s: the sheet's onset is w = -p |s| over the double body's span
+  // 2b (the image half mirrors the wetted one). Slender-body theory (Munk, Jones) puts the
+  // load of a station where the span stops growing, at b; there the 2-D cross-flow plate of
+  // half-span b with normal velocity w(s) has the potential jump dphi(s). With dphi =
+  // b sum B_n sin(n theta), s = b cos(theta), the normal velocity is (1/2) sum n B_n
+  // sin(n theta) / sin(theta); for w = |s| the odd B_n = (8 b / pi) (-1)^((n-1)/2) / (n (4 - n^2)),
+  // which gives over the wetted half (0 < s < b)
+  //   integral dphi ds = (2/3) b^3,   integral dphi s ds = (8 b^4 / pi) sum 1/(n (n^2 - 4)^2) = b^4 / pi,
+  // so the side force Y = -(2/3) rho U b^3 p, the roll moment K = -rho U b^4 p / pi (it opposes
+  // p: roll damping at forward speed) and its lever, the centre of pressure depth, 3 b / (2 pi).
+  // The same theory gives the drift lift of CentreplaneLiftInDriftIsJonesSlenderWingLift.
+  const auto [lifting, plain] = spheroid_with_and_without_lift();
+  const ModelParameters<double> params;
+  const double u = 4.0, p = 0.02, b = 1.0;
+  auto lift_share = [&](double roll_rate) {
+    KinematicState<double> k = moving(u, 0.0, 0.0);
+    k.angular_velocity.x() = roll_rate;
+    return Vector6<double>(lifting.evaluate_detailed(k, params).stacked() - plain.evaluate_detailed(k, params).stacked());
+  };
+  // The part linear in p (the lift's own |l|^2 is even in p).
+  const Vector6<double> w = 0.5 * (lift_share(p) - lift_share(-p));
+  const double y_theory = -(2.0 / 3.0) * kRho * u * b * b * b * p;
+  const double k_theory = -kRho * u * std::pow(b, 4) * p / std::numbers::pi;
+  std::printf("spheroid roll-rate lift: Y %.3f N (theory %.3f), K %.3f N m (theory %.3f), lever %.3f m (theory %.3f)\n",
+              w[1], y_theory, w[3], k_theory, w[3] / w[1], 3.0 * b / (2.0 * std::numbers::pi));
+  EXPECT_NEAR(w[1] / y_theory, 1.0, 0.03);  // measured 0.2 %
+  EXPECT_NEAR(w[3] / k_theory, 1.0, 0.03);  // measured 0.9 %
+  EXPECT_NEAR((w[3] / w[1]) / (3.0 * b / (2.0 * std::numbers::pi)), 1.0, 0.02);  // measured 0.8 %
+}
+
 TEST(DisselHull, FrictionIsTheIttcLineOverTheWettedArea) {
   Ship ship = spheroid_ship(6.0, 1.0, 16, 12);
   ship.forces.hull.dissel.friction = true;
@@ -305,6 +337,7 @@ Barge make_barge(double length, double beam, double draught, double cog_above_wa
   b.data = build_dissel_hull(ship, b.cog, b.rest);
   auto copy = std::make_shared<DisselHullData>(*b.data);
   std::fill(copy->lift_per_sway.begin(), copy->lift_per_sway.end(), 0.0);
+  std::fill(copy->lift_per_roll_rate.begin(), copy->lift_per_roll_rate.end(), 0.0);
   std::fill(copy->lift_per_yaw_rate.begin(), copy->lift_per_yaw_rate.end(), 0.0);
   build_pressure_tables(*copy, b.rest);
   b.no_lift = copy;

@@ -8,6 +8,7 @@
 // AddressSanitizer): scripts/test.sh leaves it out of the sanitizer stage.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -139,21 +140,31 @@ TEST(InverseRoundTrip5514, Zigzag2020OnThePotentialFlowHull) {
   // rounds the zigzag's corners); the bound holds that with a margin.
   EXPECT_LT(rms, 6.0);
   // With what the user knows of a zigzag: orders held between moves, the approach amidships.
+  // One noise draw is a poor judge of it (measured 0.83 to 2.56 deg RMS over five draws), so
+  // it is judged on the median over five.
   InverseOptions h = o;
   h.rudder_prior = InverseOptions::RudderPrior::kHeld;
   h.initial_rudder_rad = 0.0;
-  const InverseResult rh = invert_track(m, m.parameters, c.track, h);
-  const double hrms = test::rms_rudder_error(rh, c, 20) / kInvDeg;
-  std::cout << "5514 zigzag 20/20, held prior, rudder 0 at the start: rudder RMS error " << hrms << " deg, track RMS "
-            << rh.rms_track_error_m << " m, iterations " << rh.iterations << ", status " << rh.status << "\n";
-  EXPECT_TRUE(test::ended_well(rh)) << rh.stopping << ": " << rh.termination;
-  EXPECT_EQ(rh.outliers, 3);
-  EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
-  // Issue 5's bound was 1 deg, measured 0.93 deg before the forward model was corrected
-  // (2026-12-20: the symmetric flow, the rudder force normal to the blade, the located
-  // reversals: 1.15 deg; then the computed radiation damping in place of the declared 30 % in
-  // heave and pitch: 1.72 deg). The bound is not met, and docs/inverse.md says so. This
-  // guards the measured figure.
+  std::vector<double> held;
+  for (int seed : {3, 5, 7, 8, 11}) {
+    const test::RoundTripCase cs = seed == 7 ? c : test::sample_track(run, kNoise, 3, 20.0, seed);
+    const InverseResult rh = invert_track(m, m.parameters, cs.track, h);
+    held.push_back(test::rms_rudder_error(rh, cs, 20) / kInvDeg);
+    std::cout << "5514 zigzag 20/20, held prior, rudder 0 at the start, noise draw " << seed << ": rudder RMS error "
+              << held.back() << " deg, track RMS " << rh.rms_track_error_m << " m, iterations " << rh.iterations
+              << ", status " << rh.status << "\n";
+    EXPECT_TRUE(test::ended_well(rh)) << rh.stopping << ": " << rh.termination;
+    EXPECT_EQ(rh.outliers, 3);
+    EXPECT_LT(rh.rms_track_error_m, 1.5 * kNoise * std::sqrt(2.0));
+    EXPECT_LT(held.back(), 3.0);
+  }
+  std::sort(held.begin(), held.end());
+  const double hrms = held[2];
+  std::cout << "  median over the five draws " << hrms << " deg\n";
+  // Issue 5's bound was 1 deg, measured 0.93 deg on one draw before the forward model was
+  // corrected (2026-12-20/21: the symmetric flow, the rudder force normal to the blade, the
+  // located reversals, the computed radiation and lift damping). The bound is not met, and
+  // docs/inverse.md says so. This guards the measured median, 1.56 deg.
   EXPECT_LT(hrms, 1.85);
   EXPECT_LT(hrms, 0.5 * rms);
   o.method = InverseOptions::Method::kQuasiSteady;

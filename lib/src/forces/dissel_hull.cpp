@@ -188,10 +188,14 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
 
   // Lift: a vortex lattice on the double body's centreplane profile (hydro/lifting_surface.h),
   // span along -up through the rest waterline, so that the image doubles the span to 2T and
-  // the Kutta condition holds along the stern profile. Its unit sheets per unit sway velocity
-  // and yaw rate (onset w = -v - r (x - x_cg)) are sampled at every hull triangle and put on
-  // the hull as +/- gamma/2 of tangential velocity along the stream (+ on the port side).
+  // the Kutta condition holds along the stern profile. Its unit sheets per unit sway velocity,
+  // roll rate and yaw rate (onset w = -v + p (z - z_cg) - r (x - x_cg), the lateral velocity of
+  // the centreplane point relative to the water) are sampled at every hull triangle and put on
+  // the hull as +/- gamma/2 of tangential velocity along the stream (+ on the port side). The
+  // image half of the span (above the waterline) takes the onset of its mirror point below:
+  // the rigid lid's image moves laterally with the hull in sway, yaw and roll alike.
   d.lift_per_sway.assign(n_tri, 0.0);
+  d.lift_per_roll_rate.assign(n_tri, 0.0);
   d.lift_per_yaw_rate.assign(n_tri, 0.0);
   if (d.options.lift) {
     const CentreplaneProfile profile = centreplane_profile(ship.hull, rest, body);
@@ -208,6 +212,14 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
     const LiftingSurface surface(g, lo);
     const SheetSolution per_sway = surface.solve_uniform();           // times -v
     const SheetSolution per_yaw = surface.solve_linear(cog.x());      // times -r
+    // Roll rate p about the x axis through G moves the centreplane point r = (x, 0, z) - G
+    // laterally by (p e_x x r)_y = -p r_z: the onset w = +p r_z, at the mirror point below for
+    // the image half.
+    const VortexLattice& lat = surface.lattice();
+    Eigen::VectorXd roll_onset(surface.panel_count());
+    for (int k = 0; k < surface.panel_count(); ++k)
+      roll_onset[k] = (surface.point(lat.collocation_x_m[k], std::abs(lat.collocation_s_m[k])) - cog).z();
+    const SheetSolution per_roll = surface.solve(roll_onset);        // times +p
     const double stream_x = surface.lattice().stream_direction.x();  // -1: flow from the bow
     for (std::size_t t = 0; t < n_tri; ++t) {
       if (d.side[t] == 0.0) continue;
@@ -216,6 +228,7 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
       const double half = 0.5 * d.side[t] * stream_x;
       d.lift_per_sway[t] = -half * surface.sheet_strength_at(per_sway, x, depth);
       d.lift_per_yaw_rate[t] = -half * surface.sheet_strength_at(per_yaw, x, depth);
+      d.lift_per_roll_rate[t] = half * surface.sheet_strength_at(per_roll, x, depth);
     }
     // At each rudder: where the flow leaves the stern profile at the rudder's depth. The
     // Kutta condition makes it leave along the centreplane, so there the sheet cancels the
@@ -269,8 +282,9 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
   if (d.options.kirchhoff_anchor) {
     // The rest pressure integral without lift, blocking or resistance, as a quadratic form:
     // W(e_a) = C_aa and W(e_a + e_b) = C_aa + C_bb + C_ab.
-    const std::vector<double> lift_v = d.lift_per_sway, lift_r = d.lift_per_yaw_rate;
+    const std::vector<double> lift_v = d.lift_per_sway, lift_p = d.lift_per_roll_rate, lift_r = d.lift_per_yaw_rate;
     std::fill(d.lift_per_sway.begin(), d.lift_per_sway.end(), 0.0);
+    std::fill(d.lift_per_roll_rate.begin(), d.lift_per_roll_rate.end(), 0.0);
     std::fill(d.lift_per_yaw_rate.begin(), d.lift_per_yaw_rate.end(), 0.0);
     const DisselHullModel probe{std::shared_ptr<const DisselHullData>(out.get(), [](const DisselHullData*) {})};
     KinematicState<double> k;
@@ -302,6 +316,7 @@ std::shared_ptr<const DisselHullData> build_uncached(const Ship& ship, const Eig
       }
     }
     d.lift_per_sway = lift_v;
+    d.lift_per_roll_rate = lift_p;
     d.lift_per_yaw_rate = lift_r;
     d.steady_added_mass = body.added_mass;
     for (int i : {2, 4}) d.steady_added_mass.row(i).setZero(), d.steady_added_mass.col(i).setZero();
@@ -383,6 +398,7 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
     const Eigen::Matrix<double, 3, 6> G0 = d.mode_velocity[t] - B;
     Eigen::Matrix<double, 3, 6> L = Eigen::Matrix<double, 3, 6>::Zero();
     L(0, 1) = d.lift_per_sway[t];
+    L(0, 3) = d.lift_per_roll_rate[t];
     L(0, 5) = d.lift_per_yaw_rate[t];
     const Eigen::Matrix<double, 3, 6> G = G0 + L;
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
@@ -390,13 +406,13 @@ void build_pressure_tables(DisselHullData& d, const Placement<double>& rest, dou
     f.facet_tangent_x[t] = P * Eigen::Vector3d::UnitX();
     const Matrix6d Q0 = 0.5 * rho * (B.transpose() * B - G0.transpose() * P * G0);
     const Matrix6d QL = 0.5 * rho * (B.transpose() * B - G.transpose() * P * G) - Q0;
-    // QL is nonzero only in the rows and columns of sway and yaw, where L is: the pairs
+    // QL is nonzero only in the rows and columns of sway, roll and yaw, where L is: the pairs
     // kLiftPairs (checked below, so that a change of the pair order cannot go unnoticed).
     int pair = 0, lift_pair = 0;
     for (int i = 0; i < 6; ++i) {
       for (int j = i; j < 6; ++j, ++pair) {
         f.facet_k[t][pair] = i == j ? Q0(i, i) : Q0(i, j) + Q0(j, i);
-        const bool lifting = i == 1 || i == 5 || j == 1 || j == 5;
+        const bool lifting = i == 1 || i == 3 || i == 5 || j == 1 || j == 3 || j == 5;
         if (lifting) {
           if (DisselPressureTables::kLiftPairs[lift_pair] != pair)
             throw std::logic_error("build_pressure_tables: kLiftPairs out of step with the pair order");

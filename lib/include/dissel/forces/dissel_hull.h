@@ -3,7 +3,7 @@
 //
 //   precompute (once per geometry, solve_double_body): the six Kirchhoff unit solutions of the
 //     double body at the rest waterline, their velocity at every wetted panel, and (with
-//     "lift") the centreplane lifting-surface unit solutions for sway and yaw, whose sheet
+//     "lift") the centreplane lifting-surface unit solutions for sway, roll and yaw, whose sheet
 //     strength is put as +/- half a tangential velocity jump on the two sides of the hull;
 //   every evaluation: the mesh is clipped at the instantaneous waterline in its current
 //     attitude and heave (exactly, facet by facet, as the hydrostatics is), and on each wetted
@@ -67,9 +67,9 @@ struct DisselPressureTables {
   std::vector<Vector6<double>> facet_h;                 // -A (n, r x n)
   std::vector<Eigen::Vector3d> facet_h_lateral;         // -A n_y (1, -r_z, r_x): (Y, K, N) of n_l = n_y e_y
   std::vector<Eigen::Matrix<double, 21, 1>> facet_k;    // p0 = k . m(nu): without the lift
-  // p - p0, the lift's part: nonzero only on the 11 pairs with sway or yaw (kLiftPairs).
-  static constexpr int kLiftPairCount = 11;
-  static constexpr std::array<int, kLiftPairCount> kLiftPairs = {1, 5, 6, 7, 8, 9, 10, 14, 17, 19, 20};
+  // p - p0, the lift's part: nonzero only on the 15 pairs with sway, roll or yaw (kLiftPairs).
+  static constexpr int kLiftPairCount = 15;
+  static constexpr std::array<int, kLiftPairCount> kLiftPairs = {1, 3, 5, 6, 7, 8, 9, 10, 12, 14, 15, 16, 17, 19, 20};
   std::vector<Eigen::Matrix<double, kLiftPairCount, 1>> facet_k_lift;
   std::vector<double> facet_area_m2;
   std::vector<Eigen::Matrix<double, 3, 6>> facet_mode_t;  // P_t (mode_velocity + lift along x)
@@ -135,12 +135,12 @@ struct DisselHullData {
   double density_kg_m3 = 0, kinematic_viscosity_m2_s = 0, length_m = 0, gravity_m_s2 = 9.81;
   // Per hull triangle: velocity of the six modes at it (3 x 6; above the rest waterline the
   // image of the nearest wetted panel's, by the double body's symmetry), its outward normal,
-  // the lift's tangential velocity per unit sway and yaw-rate onset (m/s per m/s, m/s per
-  // rad/s, along the hull's x axis, with the sign of the side), and its place on the bilge
-  // strip of its side.
+  // the lift's tangential velocity per unit sway velocity, roll rate and yaw rate (m/s per m/s,
+  // m/s per rad/s, along the hull's x axis, with the sign of the side), and its place on the
+  // bilge strip of its side.
   std::vector<Eigen::Matrix<double, 3, 6>> mode_velocity;
   std::vector<Eigen::Vector3d> normal;
-  std::vector<double> lift_per_sway, lift_per_yaw_rate;
+  std::vector<double> lift_per_sway, lift_per_roll_rate, lift_per_yaw_rate;
   std::vector<double> side;              // +1 port, -1 starboard (0 on the centreplane)
   std::vector<double> bilge_distance_m;  // from the bilge line of its side, in the section plane
   std::vector<double> strip_ramp_m;      // girth extent of the triangle across the strip
@@ -308,7 +308,7 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
   const T& kappa = s.lift_fraction;
   T& wetted_area = out.wetted_area;
   T& effect_area = out.effect_area;
-  const T v_sway = k.velocity.y(), yaw_rate = k.angular_velocity.z();
+  const T v_sway = k.velocity.y(), roll_rate = k.angular_velocity.x(), yaw_rate = k.angular_velocity.z();
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     const T& h0 = height[tri[0]];
@@ -328,7 +328,8 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
       if (value_of(weight) > 1.0) weight = T(1.0);
     }
     const Vector3<T> mode = d.mode_velocity[t].cast<T>() * nu;
-    const T lift = T(d.lift_per_sway[t]) * v_sway + T(d.lift_per_yaw_rate[t]) * yaw_rate;
+    const T lift = T(d.lift_per_sway[t]) * v_sway + T(d.lift_per_roll_rate[t]) * roll_rate +
+                   T(d.lift_per_yaw_rate[t]) * yaw_rate;
     const Vector3<T> nl = lateral_normal(nt);
     // Bernoulli on one wetted piece (a, b, c, hull frame) with the pressure at its centroid;
     // the part without the lift (p0) along the normal, the lift's part (p - p0) along the
@@ -507,7 +508,8 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
     const Eigen::Matrix<double, 3, 6>& tangential = f.facet_mode_t[t];
     // The lift's tangential velocity l = lambda P_t e_x, and m0 = m - l the onset without it.
     const Eigen::Vector3d lt =
-        (d.lift_per_sway[t] * nu_v[1] + d.lift_per_yaw_rate[t] * nu_v[5]) * f.facet_tangent_x[t];
+        (d.lift_per_sway[t] * nu_v[1] + d.lift_per_roll_rate[t] * nu_v[3] + d.lift_per_yaw_rate[t] * nu_v[5]) *
+        f.facet_tangent_x[t];
     const Eigen::Vector3d mt = tangential * nu_v, mt0 = mt - lt;
     auto piece = [&](const Vector3<G>& a, const Vector3<G>& b, const Vector3<G>& c) {
       const G area = G(0.5) * (b - a).cross(c - a).dot(n.cast<G>());
@@ -534,6 +536,7 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
       } else {
         Eigen::Matrix<double, 3, 6> tangential0 = tangential;
         tangential0.col(1) -= d.lift_per_sway[t] * f.facet_tangent_x[t];
+        tangential0.col(3) -= d.lift_per_roll_rate[t] * f.facet_tangent_x[t];
         tangential0.col(5) -= d.lift_per_yaw_rate[t] * f.facet_tangent_x[t];
         Vector6<double> hl;
         hl << nl, r_v.cross(nl);
