@@ -266,7 +266,10 @@ TEST(DisselHull, CentreplaneLiftInRollIsSlenderBodyRollDamping) {
   // so the side force Y = -(2/3) rho U b^3 p, the roll moment K = -rho U b^4 p / pi (it opposes
   // p: roll damping at forward speed) and its lever, the centre of pressure depth, 3 b / (2 pi).
   // The same theory gives the drift lift of CentreplaneLiftInDriftIsJonesSlenderWingLift.
-  const auto [lifting, plain] = spheroid_with_and_without_lift();
+  // (Named references, not a structured binding: the lambda below captures them.)
+  const std::pair<DisselHullModel, DisselHullModel> models = spheroid_with_and_without_lift();
+  const DisselHullModel& lifting = models.first;
+  const DisselHullModel& plain = models.second;
   const ModelParameters<double> params;
   const double u = 4.0, p = 0.02, b = 1.0;
   auto lift_share = [&](double roll_rate) {
