@@ -16,6 +16,19 @@ option(DISSEL_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 # scripts/test.sh's sanitizer stage turns it off: there the sanitizers check the libraries,
 # their readers and solvers, which the other tests drive directly (docs/performance.md).
 option(DISSEL_BUILD_CLI "Build the dissel command-line program" ON)
+# Precompiled headers for the driver code (the test programs and the program's own units):
+# each of those units spends 2-5 s of its compilation parsing the same headers (gtest, CLI11,
+# nlohmann/json, Eigen, the library's model headers). On by default with clang (the
+# sanitizer stage of scripts/test.sh), where they take 40 % off the test programs'
+# compilation; off with GCC, where they gained only 10 % and, at -O1, made GCC 12 print
+# -Warray-bounds false positives in libstdc++'s string concatenation (docs/performance.md, "CI").
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(_dissel_pch_default ON)
+else()
+  set(_dissel_pch_default OFF)
+endif()
+option(DISSEL_PRECOMPILED_HEADERS "Precompile the headers the test programs and the program's units share"
+       ${_dissel_pch_default})
 # The Python module (pybind11, python/): on by default where Debian's pybind11-dev is installed.
 # Debian's own interpreter is preferred to any other python3 on the PATH: its numpy and pytest
 # come from the same packages (scripts/install-deps.sh).

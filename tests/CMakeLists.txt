@@ -23,6 +23,21 @@ endif()
 # 2026-12-21, docs/performance.md), where the others ran as before.
 set(DISSEL_NUMERIC_TESTS dissel_hull_test free_motion_test panel_added_mass_test double_body_test lifting_surface_test
     rudder_test submerged_body_test rudder_inflow_test kvlcc2_test symmetry_test)
+# With DISSEL_PRECOMPILED_HEADERS the headers most test units include are compiled once per
+# set of flags, in two small anchor targets (one with the driver flags, one without, for the
+# numeric tests), and every test program reuses the one of its flags.
+set(DISSEL_TEST_PCH_HEADERS <gtest/gtest.h> <Eigen/Dense> <cmath> <filesystem> <string> <vector>
+    [["dissel/core/error.h"]] [["dissel/io/ship_file.h"]] [["dissel/dynamics/simulation.h"]]
+    [["dissel/manoeuvres/manoeuvres.h"]])
+if(DISSEL_PRECOMPILED_HEADERS)
+  foreach(kind driver numeric)
+    add_library(dissel_test_pch_${kind} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/pch_anchor.cpp)
+    target_link_libraries(dissel_test_pch_${kind} PRIVATE dissel::dissel dissel::calibration dissel_test_support
+                          dissel_warnings GTest::gtest)
+    target_precompile_headers(dissel_test_pch_${kind} PRIVATE ${DISSEL_TEST_PCH_HEADERS})
+  endforeach()
+  target_link_libraries(dissel_test_pch_driver PRIVATE dissel_driver_flags)
+endif()
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -30,6 +45,12 @@ foreach(src ${DISSEL_TEST_SOURCES})
                         GTest::gtest GTest::gtest_main)
   if(NOT name IN_LIST DISSEL_NUMERIC_TESTS)
     target_link_libraries(${name} PRIVATE dissel_driver_flags)
+    set(pch dissel_test_pch_driver)
+  else()
+    set(pch dissel_test_pch_numeric)
+  endif()
+  if(DISSEL_PRECOMPILED_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM ${pch})
   endif()
   # The dissel processes that the CLI and report tests start keep the potential-flow hull's
   # precompute in the build tree's own cache folder, not the user's (hydro/double_body_cache.h).

@@ -2,6 +2,12 @@ file(GLOB DISSEL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/disse
 add_executable(dissel_cli ${DISSEL_CLI_SOURCES})
 set_target_properties(dissel_cli PROPERTIES OUTPUT_NAME dissel)
 target_link_libraries(dissel_cli PRIVATE dissel::dissel dissel::calibration CLI11::CLI11 dissel_warnings dissel_driver_flags)
+if(DISSEL_PRECOMPILED_HEADERS)
+  # CLI11 alone is 4.5 s of parsing in each of the 13 units that include commands.h.
+  target_precompile_headers(dissel_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense> <filesystem> <iomanip>
+                            <sstream> <string> <vector> [["dissel/core/error.h"]] [["dissel/io/ship_file.h"]]
+                            [["dissel/dynamics/simulation.h"]] [["dissel/manoeuvres/manoeuvres.h"]])
+endif()
 
 # dissel report's reproducibility section: the version from project(), and the git commit of
 # the source tree at build time (regenerated at every build, rewritten only when it changes).
