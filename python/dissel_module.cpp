@@ -1,6 +1,7 @@
 // The Python module `dissel` (docs/python.md): the library, not the command-line program.
 // Ships from a file or a dict; hydrostatics, the equilibrium and the GZ curve with the dicts of
-// `dissel hydrostatics|equilibrium|gz --json` (geometry/hydrostatics_results.h); turning circles
+// `dissel hydrostatics|equilibrium|gz --json` (geometry/hydrostatics_results.h); captive forces in
+// dissel's frame (manoeuvres/manoeuvres.h, captive_forces); turning circles
 // and zigzags that return the same dict as `dissel turning|zigzag --json` (both are built by
 // manoeuvres/results_json.h), plus the time series as numpy arrays. Bad input raises ValueError with the message the program prints;
 // the runs release the GIL.
@@ -219,6 +220,69 @@ PYBIND11_MODULE(dissel, m) {
       py::arg("displacement_t") = py::none(), py::arg("kg_m") = py::none(), py::arg("lcg_m") = py::none(),
       "The GZ curve at constant displacement (default: the ship's mass), free to sink and trim: the dict of "
       "`dissel gz --json`, one point per heel angle (default 0 to 60 deg by 5), each with its 'converged'.");
+
+  // Captive (towed) forces in dissel's own frame and SI units, not the 5514 data's file
+  // conventions that `dissel captive` prints (docs/captive.md).
+  m.def(
+      "captive",
+      [](const Ship& ship, std::optional<double> speed_m_s, std::optional<double> speed_kn, double drift_deg,
+         double rudder_deg, double heel_deg, double yaw_rate_deg_s, std::optional<double> propeller_rps) {
+        if (speed_m_s.has_value() == speed_kn.has_value())
+          throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two", speed_m_s ? "both" : "neither");
+        CaptiveCondition c;
+        c.speed_m_s = speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
+                                : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
+        auto angle = [](double v, const char* name, double limit, const char* what) {
+          if (!(std::isfinite(v) && std::abs(v) < limit)) throw InputError(kSource, name, what, format_number(v));
+          return v * kDegree;
+        };
+        c.drift_rad = angle(drift_deg, "drift_deg", 90.0, "a drift angle within +-90 deg (exclusive)");
+        c.heel_rad = angle(heel_deg, "heel_deg", 90.0, "a heel angle within +-90 deg (exclusive)");
+        check_rudder_order(ship, rudder_deg, kSource, "rudder_deg");
+        c.rudder_rad = rudder_deg * kDegree;
+        if (!std::isfinite(yaw_rate_deg_s))
+          throw InputError(kSource, "yaw_rate_deg_s", "a finite yaw rate [deg/s]", format_number(yaw_rate_deg_s));
+        c.yaw_rate_rad_s = yaw_rate_deg_s * kDegree;
+        if (propeller_rps) {
+          if (!(std::isfinite(*propeller_rps) && *propeller_rps >= 0.0))
+            throw InputError(kSource, "propeller_rps", "a finite rate >= 0 [1/s]", format_number(*propeller_rps));
+          c.propeller_rps = *propeller_rps;
+        }
+        nlohmann::json j;
+        {
+          py::gil_scoped_release release;
+          const SimulationModel model = build_simulation_model(ship);
+          const CaptiveForces f = captive_forces(model, model.parameters, c);
+          auto wrench = [](const Wrench<double>& w) {
+            return nlohmann::json{{"force_n", {w.force.x(), w.force.y(), w.force.z()}},
+                                  {"moment_nm", {w.moment.x(), w.moment.y(), w.moment.z()}}};
+          };
+          j = wrench(f.hydrodynamic);
+          j["ship"] = ship.name;
+          j["frame"] =
+              "dissel's body frame (docs/frames.md): x forward, y to port, z up; moments about the centre of "
+              "gravity; SI units (N, N m); hydrodynamic forces only (no gravity or hydrostatics)";
+          j["speed_m_s"] = c.speed_m_s;
+          j["drift_deg"] = drift_deg;
+          j["rudder_deg"] = rudder_deg;
+          j["heel_deg"] = heel_deg;
+          j["yaw_rate_deg_s"] = yaw_rate_deg_s;
+          j["propeller_rps"] = f.propeller_rps;
+          j["hull"] = wrench(f.hull);
+          j["rudders"] = wrench(f.rudders);
+          j["propellers"] = wrench(f.propellers);
+        }
+        return to_python(j);
+      },
+      py::arg("ship"), py::kw_only(), py::arg("speed_m_s") = py::none(), py::arg("speed_kn") = py::none(),
+      py::arg("drift_deg") = 0.0, py::arg("rudder_deg") = 0.0, py::arg("heel_deg") = 0.0,
+      py::arg("yaw_rate_deg_s") = 0.0, py::arg("propeller_rps") = py::none(),
+      "Steady captive (towed) forces at a speed, drift angle (atan2(v, u): positive moving to port), rudder "
+      "(positive to starboard), heel (positive starboard down) and yaw rate (positive bow to port: a "
+      "rotating-arm test), at the rest sinkage and trim: a dict with 'force_n' [X, Y, Z] and 'moment_nm' "
+      "[K, M, N] of the hull, rudders and propellers together, in dissel's frame about G, SI, and each part "
+      "('hull', 'rudders', 'propellers'). The propeller at self-propulsion at the speed unless propeller_rps "
+      "is given (0: stopped).");
 
   m.def(
       "simulate",

@@ -184,6 +184,78 @@ def test_bad_arguments_raise_value_error_with_the_programs_words():
     assert out.returncode == 2 and "within the rudder's stop" in out.stderr
 
 
+def test_captive_forces_mirror_with_the_hull():
+    # The 5514's hull, rudders and propellers are mirror-symmetric about y = 0: the condition
+    # mirrored (drift, rudder, heel and yaw rate negated) gives X, Z and M unchanged and Y, K
+    # and N negated, part by part.
+    ship = dissel.load_ship(S5514)
+    a = dissel.captive(ship, speed_kn=18.0, drift_deg=8.0, rudder_deg=10.0, heel_deg=5.0, yaw_rate_deg_s=0.4)
+    b = dissel.captive(ship, speed_kn=18.0, drift_deg=-8.0, rudder_deg=-10.0, heel_deg=-5.0, yaw_rate_deg_s=-0.4)
+    assert a["propeller_rps"] == b["propeller_rps"] > 0.0
+    for part in (a, b, a["hull"], a["rudders"]):
+        assert abs(part["force_n"][1]) > 1e3  # a side force worth mirroring
+    for pa, pb in ((a, b), (a["hull"], b["hull"]), (a["rudders"], b["rudders"]), (a["propellers"], b["propellers"])):
+        scale = max(abs(v) for v in pa["force_n"])
+        lever = scale * ship.length_pp_m
+        fa, fb, ma, mb = pa["force_n"], pb["force_n"], pa["moment_nm"], pb["moment_nm"]
+        assert fa[0] == pytest.approx(fb[0], abs=1e-6 * scale)
+        assert fa[1] == pytest.approx(-fb[1], abs=1e-6 * scale)
+        assert fa[2] == pytest.approx(fb[2], abs=1e-6 * scale)
+        assert ma[0] == pytest.approx(-mb[0], abs=1e-6 * lever)
+        assert ma[1] == pytest.approx(mb[1], abs=1e-6 * lever)
+        assert ma[2] == pytest.approx(-mb[2], abs=1e-6 * lever)
+
+
+def test_captive_straight_ahead_at_self_propulsion_has_no_net_surge():
+    # The default propeller rate is the self-propulsion rate at the speed: thrust balances the
+    # resistance, so the net surge force vanishes while the hull's does not.
+    ship = dissel.load_ship(S5514)
+    r = dissel.captive(ship, speed_kn=18.0)
+    resistance = -r["hull"]["force_n"][0] - r["rudders"]["force_n"][0]
+    assert resistance > 1e5  # newtons: a 9000 t ship at 18 kn
+    assert abs(r["force_n"][0]) < 1e-6 * resistance
+    assert r["propellers"]["force_n"][0] == pytest.approx(resistance, rel=1e-6)
+    for k in (1,):
+        assert abs(r["force_n"][k]) < 1e-6 * resistance
+    for k in (0, 2):
+        assert abs(r["moment_nm"][k]) < 1e-6 * resistance * ship.length_pp_m
+    # With the propeller stopped, the hull's resistance is all that is left of the surge.
+    stopped = dissel.captive(ship, speed_kn=18.0, propeller_rps=0.0)
+    assert stopped["propeller_rps"] == 0.0
+    assert stopped["force_n"][0] < -0.5 * resistance
+
+
+def test_captive_is_the_programs_row_in_its_file_conventions(tmp_path):
+    # `dissel captive` prints the 5514 data's conventions (docs/captive.md): kN and kN m, beta
+    # positive moving to starboard (dissel's drift negated), roll = -M_x. The module gives
+    # dissel's frame in SI; the two are the same numbers once converted.
+    cases = tmp_path / "cases.csv"
+    cases.write_text("run,beta_deg,delta_deg,heel_deg,speed_kn\nA,-6,15,0,18\n")
+    row = cli_json("captive", str(S5514), "--cases", str(cases))["runs"][0]
+    ship = dissel.load_ship(S5514)
+    r = dissel.captive(ship, speed_kn=18.0, drift_deg=6.0, rudder_deg=15.0)
+    assert r["force_n"][0] / 1e3 == pytest.approx(row["surge_kN"], rel=1e-12)
+    assert r["force_n"][1] / 1e3 == pytest.approx(row["sway_kN"], rel=1e-12)
+    assert r["moment_nm"][2] / 1e3 == pytest.approx(row["yaw_kNm"], rel=1e-12)
+    assert -r["moment_nm"][0] / 1e3 == pytest.approx(row["roll_kNm"], rel=1e-12)
+
+
+def test_bad_captive_arguments_raise_value_error_naming_the_keyword():
+    ship = dissel.load_ship(str(KVLCC2))
+    with pytest.raises(ValueError, match=r"drift_deg.*within \+-90"):
+        dissel.captive(ship, speed_m_s=1.0, drift_deg=95.0)
+    with pytest.raises(ValueError, match=r"heel_deg"):
+        dissel.captive(ship, speed_m_s=1.0, heel_deg=float("nan"))
+    with pytest.raises(ValueError, match=r"rudder_deg.*within the rudder's stop"):
+        dissel.captive(ship, speed_m_s=1.0, rudder_deg=1000.0)
+    with pytest.raises(ValueError, match=r"speed_m_s, speed_kn.*exactly one"):
+        dissel.captive(ship)
+    with pytest.raises(ValueError, match=r"yaw_rate_deg_s"):
+        dissel.captive(ship, speed_m_s=1.0, yaw_rate_deg_s=float("inf"))
+    with pytest.raises(ValueError, match=r"propeller_rps"):
+        dissel.captive(ship, speed_m_s=1.0, propeller_rps=-1.0)
+
+
 def test_the_examples_of_docs_python_md_run():
     text = (SOURCE / "docs" / "python.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
