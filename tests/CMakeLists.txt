@@ -94,6 +94,15 @@ if(TARGET dissel_python AND TARGET dissel_cli)
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DISSEL_CLI=$<TARGET_FILE:dissel_cli>;DISSEL_SOURCE_DIR=${PROJECT_SOURCE_DIR};DISSEL_CACHE_DIR=${CMAKE_BINARY_DIR}/test-hull-cache")
 endif()
 
+# The command blocks of docs/ marked <!-- runnable --> run and exit 0 (tests/docs/run_doc_commands.py).
+find_program(DISSEL_PYTHON3 python3)
+if(TARGET dissel_cli AND DISSEL_PYTHON3)
+  add_test(NAME docs.runnable_commands
+           COMMAND ${DISSEL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.runnable_commands PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "DISSEL_CACHE_DIR=${CMAKE_BINARY_DIR}/test-hull-cache")
+endif()
+
 # find_package(dissel) from an installed tree works for a downstream project (not in the
 # sanitizer build, whose library needs the sanitizer runtime at link time).
 if(NOT DISSEL_SANITIZE)
