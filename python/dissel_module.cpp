@@ -63,15 +63,19 @@ double positive(double v, const char* name, const char* what) {
   return v;
 }
 
+// The approach speed in m/s from exactly one of the two keywords.
+double approach_speed_m_s(std::optional<double> speed_m_s, std::optional<double> speed_kn) {
+  if (speed_m_s.has_value() == speed_kn.has_value())
+    throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two", speed_m_s ? "both" : "neither");
+  return speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
+                   : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
+}
+
 ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> speed_kn, double duration_s,
                         std::optional<double> propeller_rps, double heading_deg, const std::string& integrator,
                         double time_step_s, double output_interval_s, std::optional<double> tolerance) {
-  if (speed_m_s.has_value() == speed_kn.has_value())
-    throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two",
-                     speed_m_s ? "both" : "neither");
   ManoeuvreSetup s;
-  s.approach_speed_m_s = speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
-                                   : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
+  s.approach_speed_m_s = approach_speed_m_s(speed_m_s, speed_kn);
   if (!(std::isfinite(duration_s) && duration_s > 0.0 && duration_s <= kMaxDurationS))
     throw InputError(kSource, "duration_s", "a positive duration of at most 86400 s (a day)", format_number(duration_s));
   s.duration_s = duration_s;
@@ -227,11 +231,8 @@ PYBIND11_MODULE(dissel, m) {
       "captive",
       [](const Ship& ship, std::optional<double> speed_m_s, std::optional<double> speed_kn, double drift_deg,
          double rudder_deg, double heel_deg, double yaw_rate_deg_s, std::optional<double> propeller_rps) {
-        if (speed_m_s.has_value() == speed_kn.has_value())
-          throw InputError(kSource, "speed_m_s, speed_kn", "exactly one of the two", speed_m_s ? "both" : "neither");
         CaptiveCondition c;
-        c.speed_m_s = speed_m_s ? positive(*speed_m_s, "speed_m_s", "a positive, finite speed [m/s]")
-                                : positive(*speed_kn, "speed_kn", "a positive, finite speed [kn]") * 1852.0 / 3600.0;
+        c.speed_m_s = approach_speed_m_s(speed_m_s, speed_kn);
         auto angle = [](double v, const char* name, double limit, const char* what) {
           if (!(std::isfinite(v) && std::abs(v) < limit)) throw InputError(kSource, name, what, format_number(v));
           return v * kDegree;

@@ -832,6 +832,47 @@ void wigley_panel_case() {
 // in-plane added masses (surge, sway, yaw) the hull model uses. No closed form: each
 // formulation against its own Richardson limit, and against each other.
 
+// A11, A22 and A66 of the double body of `mesh` at `rest`, about `reference` (hull frame), by
+// the three formulations of the tables below: per mode, source (the hull model's,
+// curvature-corrected), plain source, direct (solve_radiation on the closed double body,
+// halved: the in-plane modes of a body symmetric about the waterplane are the rigid-lid flow).
+constexpr std::array<int, 3> kDoubleBodyModes = {0, 1, 5};
+struct ThreeFormulations {
+  std::array<double, 9> added_mass{};  // [3 m + k]: mode kDoubleBodyModes[m], formulation k
+  std::size_t wetted_panels = 0;
+  int direct_unknowns = 0;
+  double direct_seconds = 0;
+};
+
+ThreeFormulations three_formulations(const TriangleMesh& mesh, const Placement<double>& rest,
+                                     const Eigen::Vector3d& reference, double rho) {
+  DoubleBodyOptions corrected, plain;
+  plain.panel.curvature_correction = false;
+  const DoubleBody a = solve_double_body(mesh, rest, reference, rho, corrected);
+  const DoubleBody b = solve_double_body(mesh, rest, reference, rho, plain);
+  const TriangleMesh closed = double_body_mesh(a);
+  PanelSolution direct;
+  ThreeFormulations out;
+  out.direct_seconds = timed([&] { direct = solve_radiation(closed, reference); });
+  const Eigen::Matrix<double, 6, 6> ad = 0.5 * added_mass(closed, direct, rho);
+  for (int m = 0; m < 3; ++m) {
+    const int i = kDoubleBodyModes[m];
+    out.added_mass[3 * m] = a.added_mass(i, i), out.added_mass[3 * m + 1] = b.added_mass(i, i);
+    out.added_mass[3 * m + 2] = ad(i, i);
+  }
+  out.wetted_panels = a.panels.size();
+  out.direct_unknowns = direct.unknowns;
+  return out;
+}
+
+// The tables' header: the first column, then A11, A22, A66 by each formulation.
+std::vector<std::string> three_formulations_header(const std::string& first) {
+  std::vector<std::string> header = {first};
+  for (const char* mode : {"A11", "A22", "A66"})
+    for (const char* method : {"source", "plain source", "direct"}) header.push_back(std::string(mode) + " " + method);
+  return header;
+}
+
 void wigley_double_body_case() {
   std::printf(
       "## Wigley hull, double body at the design draft: A11, A22, A66 of the wetted hull\n\n"
@@ -842,12 +883,7 @@ void wigley_double_body_case() {
       "- direct: solve_radiation (Green's identity) on the closed double body (double_body_mesh),\n"
       "  halved: the in-plane modes of a body symmetric about the waterplane are the rigid-lid flow.\n\n",
       kL, kB, kT, kRhoWigley);
-  std::vector<std::string> header = {"stations × waterlines (wetted panels)"};
-  const char* methods[3] = {"source", "plain source", "direct"};
-  const char* modes[3] = {"A11", "A22", "A66"};
-  const int index[3] = {0, 1, 5};
-  for (const char* mode : modes)
-    for (const char* method : methods) header.push_back(std::string(mode) + " " + method);
+  std::vector<std::string> header = three_formulations_header("stations × waterlines (wetted panels)");
   header.push_back("direct solve (s)");
   Table values(header);
   std::vector<std::array<double, 9>> f;
@@ -855,27 +891,16 @@ void wigley_double_body_case() {
   for (int n = 1; n <= 5; ++n) {
     const TriangleMesh mesh = wigley(10 * n + 1, 4 * n);
     const Placement<double> rest = placement_at_draft<double>(kT, 0.0, 0.0, 0.5 * kL);
-    const Eigen::Vector3d reference(0.5 * kL, 0.0, kT);
-    DoubleBodyOptions corrected, plain;
-    plain.panel.curvature_correction = false;
-    const DoubleBody a = solve_double_body(mesh, rest, reference, kRhoWigley, corrected);
-    const DoubleBody b = solve_double_body(mesh, rest, reference, kRhoWigley, plain);
-    const TriangleMesh closed = double_body_mesh(a);
-    PanelSolution direct;
-    const double t = timed([&] { direct = solve_radiation(closed, reference); });
-    const Eigen::Matrix<double, 6, 6> ad = 0.5 * added_mass(closed, direct, kRhoWigley);
-    std::array<double, 9> row{};
+    const ThreeFormulations r = three_formulations(mesh, rest, Eigen::Vector3d(0.5 * kL, 0.0, kT), kRhoWigley);
     std::vector<std::string> cells = {std::to_string(10 * n + 1) + " × " + std::to_string(4 * n) + " (" +
-                                      std::to_string(a.panels.size()) + ")"};
+                                      std::to_string(r.wetted_panels) + ")"};
     for (int m = 0; m < 3; ++m) {
-      const int i = index[m];
-      const double scale = i == 5 ? 1e9 : 1e6;
-      row[3 * m] = a.added_mass(i, i), row[3 * m + 1] = b.added_mass(i, i), row[3 * m + 2] = ad(i, i);
-      for (int k = 0; k < 3; ++k) cells.push_back(fixed(row[3 * m + k] / scale, 5));
+      const double scale = kDoubleBodyModes[m] == 5 ? 1e9 : 1e6;
+      for (int k = 0; k < 3; ++k) cells.push_back(fixed(r.added_mass[3 * m + k] / scale, 5));
     }
-    cells.push_back(seconds(t));
+    cells.push_back(seconds(r.direct_seconds));
     values.add(cells);
-    f.push_back(row);
+    f.push_back(r.added_mass);
     spacing.push_back(1.0 / n);
     std::fflush(stdout);
   }
@@ -889,7 +914,7 @@ void wigley_double_body_case() {
     direct_limit[m] = r.valid ? r.limit : f[last][3 * m + 2];
   }
   for (int m = 0; m < 3; ++m) {
-    const double scale = index[m] == 5 ? 1e9 : 1e6;
+    const double scale = kDoubleBodyModes[m] == 5 ? 1e9 : 1e6;
     for (int k = 0; k < 3; ++k) {
       const Richardson r = richardson(f[last - 2][3 * m + k], f[last - 1][3 * m + k], f[last][3 * m + k],
                                       spacing[last - 2], spacing[last - 1], spacing[last]);
@@ -961,12 +986,7 @@ void double_body_5514_case() {
   Ship plain_ship = ship;
   plain_ship.forces.hull.model = "none";
   const Placement<double> rest = rest_placement(build_simulation_model(plain_ship));
-  std::vector<std::string> header = {"hull facets (wetted panels)"};
-  const char* methods[3] = {"source", "plain source", "direct"};
-  const char* modes[3] = {"A11", "A22", "A66"};
-  const int index[3] = {0, 1, 5};
-  for (const char* mode : modes)
-    for (const char* method : methods) header.push_back(std::string(mode) + " " + method);
+  std::vector<std::string> header = three_formulations_header("hull facets (wetted panels)");
   header.push_back("direct unknowns");
   header.push_back("direct solve (s)");
   Table values(header);
@@ -974,26 +994,16 @@ void double_body_5514_case() {
   TriangleMesh hull = ship.hull;
   for (int level = 0; level <= 1; ++level) {
     if (level == 1) hull = split_in_four(hull);
-    DoubleBodyOptions corrected, plain;
-    plain.panel.curvature_correction = false;
-    const DoubleBody a = solve_double_body(hull, rest, Eigen::Vector3d::Zero(), 1025.0, corrected);
-    const DoubleBody b = solve_double_body(hull, rest, Eigen::Vector3d::Zero(), 1025.0, plain);
-    const TriangleMesh closed = double_body_mesh(a);
-    PanelSolution direct;
-    const double t = timed([&] { direct = solve_radiation(closed, a.reference_point); });
-    const Eigen::Matrix<double, 6, 6> ad = 0.5 * added_mass(closed, direct, 1025.0);
-    std::array<double, 9> row{};
-    std::vector<std::string> cells = {std::to_string(hull.triangles.size()) + " (" + std::to_string(a.panels.size()) + ")"};
+    const ThreeFormulations r = three_formulations(hull, rest, Eigen::Vector3d::Zero(), 1025.0);
+    std::vector<std::string> cells = {std::to_string(hull.triangles.size()) + " (" + std::to_string(r.wetted_panels) + ")"};
     for (int m = 0; m < 3; ++m) {
-      const int i = index[m];
-      const double scale = i == 5 ? 1e10 : 1e6;
-      row[3 * m] = a.added_mass(i, i), row[3 * m + 1] = b.added_mass(i, i), row[3 * m + 2] = ad(i, i);
-      for (int k = 0; k < 3; ++k) cells.push_back(fixed(row[3 * m + k] / scale, 4));
+      const double scale = kDoubleBodyModes[m] == 5 ? 1e10 : 1e6;
+      for (int k = 0; k < 3; ++k) cells.push_back(fixed(r.added_mass[3 * m + k] / scale, 4));
     }
-    cells.push_back(std::to_string(direct.unknowns));
-    cells.push_back(seconds(t));
+    cells.push_back(std::to_string(r.direct_unknowns));
+    cells.push_back(seconds(r.direct_seconds));
     values.add(cells);
-    f.push_back(row);
+    f.push_back(r.added_mass);
     std::fflush(stdout);
   }
   std::vector<std::string> change = {"change on splitting"}, gap = {"split: / direct − 1"};
