@@ -87,14 +87,9 @@ ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> s
   s.integrator.method = integrator;
   s.integrator.time_step_s = positive(time_step_s, "time_step_s", "a positive step [s]");
   s.output_interval_s = positive(output_interval_s, "output_interval_s", "a positive interval [s]");
-  if (tolerance) {
-    if (integrator != "dopri5")
-      throw InputError(kSource, "tolerance", "the adaptive integrator (integrator=\"dopri5\")",
-                       "integrator=\"" + integrator + "\"");
-    if (!(std::isfinite(*tolerance) && *tolerance > 0.0 && *tolerance < 1.0))
-      throw InputError(kSource, "tolerance", "a tolerance between 0 and 1", format_number(*tolerance));
-    s.integrator.relative_tolerance = s.integrator.absolute_tolerance = *tolerance;
-  }
+  if (tolerance)
+    apply_tolerance(s.integrator, *tolerance, kSource, "tolerance", "integrator=\"" + integrator + "\"",
+                    "integrator=\"dopri5\"");
   return s;
 }
 

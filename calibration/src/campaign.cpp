@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "dissel/core/error.h"
+#include "dissel/core/local_fit.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/inverse/inverse.h"
 #include "dissel/io/captive_table.h"
@@ -450,6 +451,8 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
     cs.history_rudder_rad.push_back(rudder_sign * rudder * kDeg);
   }
   cs.file = file;
+  // The measured angle is the blade's: applied as it is, not followed by the steering gear.
+  cs.setup.rudder_angle_prescribed = true;
   // The run starts from the measured state at the first sample: position and heading below,
   // the velocities from u_m_s, v_m_s and yaw_rate_deg_s where the file has them (else the
   // straight approach at the data set's speed), the rudder at its first angle.
@@ -477,6 +480,40 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
     }
   }
   if (cs.quantities.empty()) throw InputError(file, "", "at least one measured value in the channels", "only empty cells");
+  // The measured track, kept for the segments' start states (NaN for an empty cell).
+  auto column = [&](const char* name, double scale) {
+    std::vector<double> out;
+    if (!t.has_column(name)) return out;
+    const int col = t.column(name);
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const auto v = t.optional_number(i, col);
+      out.push_back(v ? *v * scale : kNan);
+    }
+    return out;
+  };
+  cs.track.x_m = column("x_m", 1.0);
+  cs.track.y_m = column("y_m", 1.0);
+  cs.track.heading_rad = column("heading_deg", kDeg);
+  cs.track.u_m_s = column("u_m_s", 1.0);
+  cs.track.v_m_s = column("v_m_s", 1.0);
+  cs.track.r_rad_s = column("yaw_rate_deg_s", kDeg);
+  cs.track.roll_rad = column("roll_deg", kDeg);
+  cs.segment_source = ch.source();
+  if (auto v = d.optional("segment_s")) {
+    cs.segment_pointer = v->pointer();
+    if (v->json().is_string()) {
+      (void)v->choice({"whole"});
+      cs.one_shooting = true;
+    } else {
+      cs.segment_s = v->positive("a positive segment length [s], or \"whole\" (one shooting over the series)");
+    }
+    if (!cs.one_shooting && (cs.track.x_m.empty() || cs.track.y_m.empty() || cs.track.heading_rad.empty()))
+      throw InputError(ch.source(), v->pointer(),
+                       "segments of a series whose file has the measured track (columns x_m, y_m and heading_deg: each "
+                       "segment starts from the state measured there), or \"whole\"",
+                       "segment_s on " + file + ", which lacks " +
+                           std::string(cs.track.x_m.empty() ? "x_m" : cs.track.y_m.empty() ? "y_m" : "heading_deg"));
+  }
   c.cases.push_back(std::move(cs));
 }
 
@@ -681,7 +718,7 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
       for (const char* k : kRunSetupKeys) keys.push_back(k);
     }
     if (type == "time_series") {
-      keys.insert(keys.end(), {"file", "channels", "every", "rudder_sign"});
+      keys.insert(keys.end(), {"file", "channels", "every", "rudder_sign", "segment_s"});
       for (const char* k : kRunSetupKeys) keys.push_back(k);
     }
     const JsonObject d = dv.object(std::span<const char* const>(keys.data(), keys.size()));
@@ -894,6 +931,26 @@ Ship calibrated_ship(const Campaign& c, const FitResult& r, const std::string& m
 
 namespace {
 
+// One stretch of a time series simulated on its own: from the state measured at its start,
+// under the measured rudder from there (times from the segment's start).
+struct SeriesSegment {
+  double start_s = 0.0;                    // in the series' time
+  ManoeuvreSetup setup;                    // the start state (heading, velocities, roll) and duration
+  double x0_m = 0.0, y0_m = 0.0;           // the start position, earth frame
+  std::vector<double> time_s, rudder_rad;  // the rudder from the start, times from 0
+  std::size_t first = 0, last = 0;         // its quantities, [first, last) of the case's
+  // Its start position and heading fitted to its measurements (align_segment), and how many
+  // such nuisance parameters that is (those the channels reach).
+  bool aligned = false;
+  int nuisance = 0;
+};
+struct SeriesPlan {
+  std::vector<SeriesSegment> segments;
+  double length_s = 0.0;
+  int nuisance = 0;  // the segments' fitted start positions and headings
+  std::string note;  // what was chosen, for the summary
+};
+
 // Runs fn(i) for i in [0, n) on `threads` threads (0: every core). Each index runs once.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
   unsigned t = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
@@ -911,6 +968,151 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
   for (auto& th : pool) th.join();
 }
 
+// ---- Time-series segments (docs/calibration.md, "Segments").
+
+// A segment's length by default, in the ship's (slower, bounded) sway-yaw time constant at
+// the series' speed (inverse.h, linearised_scales): about the time the rudder's effect on the
+// yaw rate takes to build up, and short enough that model error and a course-unstable ship's
+// divergence do not dominate a segment. Measured on a twin with model error
+// (docs/calibration.md, "Segments"): one time constant fits to a reduced chi2 of 1.4 where
+// four give 9.8 and one shooting 3141; the constants are within 0.5 % of each other from
+// 10 to 160 s segments, where one shooting's f_alpha is 10 % off.
+constexpr double kSegmentYawTimeConstants = 1.0;
+
+// A column's local polynomial fit at t0 over its finite samples: value and rate (NaN where the
+// column has too few values). `angle`: unwrapped before the fit, and the value put on the
+// branch of the nearest measured sample.
+std::pair<double, double> fit_column(const std::vector<double>& time, const std::vector<double>& column, double t0,
+                                     double half_window_s, bool angle, int degree = 2) {
+  std::vector<double> t, v, raw;
+  for (std::size_t i = 0; i < column.size() && i < time.size(); ++i) {
+    if (!std::isfinite(column[i])) continue;
+    double x = column[i];
+    if (angle && !v.empty()) x += 2 * kPi * std::round((v.back() - x) / (2 * kPi));
+    t.push_back(time[i]);
+    v.push_back(x);
+    raw.push_back(column[i]);
+  }
+  if (t.size() < 5) return {kNan, kNan};
+  std::size_t j = std::size_t(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
+  if (j == t.size() || (j > 0 && t0 - t[j - 1] < t[j] - t0)) --j;
+  // Near either end of the record the window is one-sided, where a polynomial's value and
+  // slope are extrapolations: a straight line there (its slope's noise grows far less).
+  if (t[j] - t.front() < half_window_s || t.back() - t[j] < half_window_s) degree = 1;
+  const Eigen::Vector3d f = local_fit(t, v, j, half_window_s, degree);
+  const double dt = t0 - t[j];
+  double value = f(0) + f(1) * dt + 0.5 * f(2) * dt * dt;
+  if (angle) value += raw[j] - v[j];
+  return {value, f(1) + f(2) * dt};
+}
+
+SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
+  SeriesPlan plan;
+  const std::vector<double>& time = cs.history_time_s;
+  const double total = time.back();
+  const bool has_track = !cs.track.x_m.empty() && !cs.track.y_m.empty() && !cs.track.heading_rad.empty();
+  if (cs.one_shooting || (!cs.segment_s && !has_track)) {
+    SeriesSegment seg;
+    seg.setup = cs.setup;
+    seg.x0_m = cs.x0_m;
+    seg.y0_m = cs.y0_m;
+    seg.time_s = time;
+    seg.rudder_rad = cs.history_rudder_rad;
+    seg.last = cs.quantities.size();
+    plan.segments.push_back(std::move(seg));
+    plan.length_s = total;
+    plan.note = "time series " + cs.dataset + ": one shooting over " + format_number(total) +
+                " s from the first row's state (" +
+                (cs.one_shooting ? std::string("segment_s \"whole\"")
+                                 : std::string("the file has no measured track x_m, y_m, heading_deg to start segments from")) +
+                ")";
+    return plan;
+  }
+  const double speed = cs.setup.approach_speed_m_s;
+  const double rps = cs.setup.propeller_rps ? *cs.setup.propeller_rps
+                                            : (model.ship.propellers.empty() ? 0.0 : self_propulsion_rps(model, model.parameters, speed));
+  const LinearisedScales ls = linearised_scales(model, model.parameters, speed, rps);
+  const double length = cs.segment_s ? *cs.segment_s : kSegmentYawTimeConstants * ls.yaw_time_constant_s;
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < time.size(); ++i) steps.push_back(time[i] - time[i - 1]);
+  std::nth_element(steps.begin(), steps.begin() + std::ptrdiff_t(steps.size() / 2), steps.end());
+  const double dt_median = steps[steps.size() / 2];
+  // The local fits reach over +-(the faster sway-yaw time constant, at most a quarter of a
+  // segment), and at least three samples: the start values from which the segment's start
+  // state is fitted (fit_start_velocities, align_segment).
+  const double half_window = std::max(3.0 * dt_median, std::min(ls.fast_time_constant_s, 0.25 * length));
+  const int n = int(time.size());
+  int a = 0;
+  while (a < n - 1) {
+    int b = a + 1;
+    while (b < n - 1 && time[std::size_t(b)] - time[std::size_t(a)] < length) ++b;
+    // No last sliver shorter than a third of a segment.
+    if (b < n - 1 && total - time[std::size_t(b)] < length / 3) b = n - 1;
+    const double t0 = time[std::size_t(a)], t1 = time[std::size_t(b)];
+    SeriesSegment seg;
+    seg.start_s = t0;
+    seg.setup = cs.setup;
+    seg.setup.duration_s = t1 - t0;
+    auto fit = [&](const std::vector<double>& column, const char* name, bool angle, int degree = 2) {
+      const auto f = fit_column(time, column, t0, half_window, angle, degree);
+      if (!std::isfinite(f.first) || !std::isfinite(f.second))
+        throw InputError(cs.file, std::string("column ") + name,
+                         "at least 5 measured values to fit the state of the segment at " + format_number(t0) + " s",
+                         "too few");
+      return f;
+    };
+    const auto x = fit(cs.track.x_m, "x_m", false), y = fit(cs.track.y_m, "y_m", false);
+    const auto psi = fit(cs.track.heading_rad, "heading_deg", true);
+    seg.x0_m = x.first;
+    seg.y0_m = y.first;
+    seg.setup.initial_heading_rad = psi.first;
+    // [9]: the earth-frame velocity of G turned into the ship frame (roll and pitch small).
+    const double c = std::cos(psi.first), sn = std::sin(psi.first);
+    seg.setup.initial_u_m_s = cs.track.u_m_s.empty() ? x.second * c + y.second * sn : fit(cs.track.u_m_s, "u_m_s", false).first;
+    seg.setup.initial_v_m_s = cs.track.v_m_s.empty() ? -x.second * sn + y.second * c : fit(cs.track.v_m_s, "v_m_s", false).first;
+    seg.setup.initial_r_rad_s = cs.track.r_rad_s.empty() ? psi.second : fit(cs.track.r_rad_s, "yaw_rate_deg_s", false).first;
+    // The roll: its local mean (a straight line over the window, which spans about a roll
+    // period: the heel about which the ship rolls), at rest (p = 0). A derivative of a
+    // measured roll over a window near its period is no roll rate; the roll mode is fast
+    // and damped, so the start's roll error dies out within a few periods.
+    if (!cs.track.roll_rad.empty()) {
+      seg.setup.initial_roll_rad = fit(cs.track.roll_rad, "roll_deg", false, 1).first;
+      seg.setup.initial_roll_rate_rad_s = 0.0;
+    }
+    for (int j = a; j <= b; ++j) {
+      seg.time_s.push_back(time[std::size_t(j)] - t0);
+      seg.rudder_rad.push_back(cs.history_rudder_rad[std::size_t(j)]);
+    }
+    // The samples after its start up to its end (the first segment: from 0).
+    const bool last = b == n - 1;
+    seg.first = plan.segments.empty() ? 0 : plan.segments.back().last;
+    seg.last = seg.first;
+    while (seg.last < cs.sample_time_s.size() && (last || cs.sample_time_s[seg.last] <= t1 + 1e-9)) ++seg.last;
+    bool reach[3] = {false, false, false};
+    for (std::size_t k = seg.first; k < seg.last; ++k) {
+      const std::string key = cs.quantities[k].key.substr(0, cs.quantities[k].key.find('@'));
+      reach[0] = reach[0] || key == "x_m";
+      reach[1] = reach[1] || key == "y_m";
+      reach[2] = reach[2] || key == "heading_deg";
+    }
+    seg.aligned = true;
+    seg.nuisance = seg.last > seg.first ? 3 + int(reach[0]) + int(reach[1]) + int(reach[2] || (reach[0] && reach[1])) : 0;
+    plan.nuisance += seg.nuisance;
+    plan.segments.push_back(std::move(seg));
+    a = b;
+  }
+  plan.length_s = length;
+  plan.note = "time series " + cs.dataset + ": " + std::to_string(plan.segments.size()) + " segments of about " +
+              format_number(length) + " s (" +
+              (cs.segment_s ? std::string("segment_s")
+                            : format_number(kSegmentYawTimeConstants) + " yaw time constants of " +
+                                  format_number(ls.yaw_time_constant_s) + " s, the default") +
+              "), each from the state of local quadratic fits over +-" + format_number(half_window) +
+              " s of the measured track, its start position, heading and velocities fitted (" + std::to_string(plan.nuisance) +
+              " nuisance parameters)";
+  return plan;
+}
+
 double interpolate_record(const SimulationResult& r, double t, const std::function<double(const SimulationRecord&)>& f) {
   const auto& rec = r.records;
   if (rec.empty()) return kNan;
@@ -923,9 +1125,213 @@ double interpolate_record(const SimulationResult& r, double t, const std::functi
   return t <= rec.back().time_s + 1e-9 ? f(rec.back()) : kNan;
 }
 
+// The start position and heading of a segment are nuisance parameters fitted with the
+// constants (multiple shooting, docs/calibration.md "Segments"): the simulated stretch is
+// moved by (dx, dy) and turned about its start by dpsi, which is exactly the run from the
+// start state so shifted (in calm water the equations of motion do not depend on the position
+// or the heading), to the least squares of the segment's measured positions and headings.
+// Gauss-Newton on the three, with no run repeated; the other channels are unchanged by them.
+void align_segment(const CaseSpec& cs, const SeriesSegment& seg, const SimulationResult& run, double* out) {
+  struct Row {
+    int kind;  // 0 x_m, 1 y_m, 2 heading_deg
+    std::size_t k;
+    double ax, ay, heading_deg, measured, w;
+  };
+  std::vector<Row> rows;
+  bool active[3] = {false, false, false};
+  for (std::size_t k = seg.first; k < seg.last; ++k) {
+    const QuantitySpec& q = cs.quantities[k];
+    const std::string key = q.key.substr(0, q.key.find('@'));
+    const int kind = key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : -1;
+    if (kind < 0) continue;
+    Row r{kind, k, 0.0, 0.0, out[k], q.measured, q.weight / q.uncertainty};
+    if (kind < 2) {
+      const double t = cs.sample_time_s[k] - seg.start_s;
+      r.ax = interpolate_record(run, t, [](const SimulationRecord& s) { return s.state(kX); });
+      r.ay = interpolate_record(run, t, [](const SimulationRecord& s) { return s.state(kY); });
+    }
+    active[kind] = true;
+    rows.push_back(r);
+  }
+  if (rows.empty()) return;
+  const bool turn = active[2] || (active[0] && active[1]);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // dx [m], dy [m], dpsi [rad]
+  auto residual = [&](const Row& r, const Eigen::Vector3d& x, Eigen::Vector3d* jac) {
+    const double c = std::cos(x(2)), sn = std::sin(x(2));
+    double pred = 0.0;
+    Eigen::Vector3d j = Eigen::Vector3d::Zero();
+    if (r.kind == 0) {
+      pred = seg.x0_m + c * r.ax - sn * r.ay + x(0);
+      j << 1.0, 0.0, -sn * r.ax - c * r.ay;
+    } else if (r.kind == 1) {
+      pred = seg.y0_m + sn * r.ax + c * r.ay + x(1);
+      j << 0.0, 1.0, c * r.ax - sn * r.ay;
+    } else {
+      pred = r.heading_deg + x(2) / kDeg;
+      j << 0.0, 0.0, 1.0 / kDeg;
+    }
+    if (jac) *jac = r.w * j;
+    return pred;
+  };
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (const Row& r : rows) {
+      Eigen::Vector3d j;
+      const double res = r.w * (residual(r, p, &j) - r.measured);
+      h += j * j.transpose();
+      g += j * res;
+    }
+    const bool on[3] = {active[0], active[1], turn};
+    for (int i = 0; i < 3; ++i)
+      if (!on[i]) {
+        h.row(i).setZero();
+        h.col(i).setZero();
+        h(i, i) = 1.0;
+        g(i) = 0.0;
+      }
+    const Eigen::Vector3d step = -h.ldlt().solve(g);
+    if (!step.allFinite()) return;
+    p += step;
+    if (std::abs(step(0)) + std::abs(step(1)) < 1e-10 && std::abs(step(2)) < 1e-12) break;
+  }
+  for (const Row& r : rows) out[r.k] = residual(r, p, nullptr);
+}
+
+// The segment's predictions of its quantities from a run from its start (positions at the
+// segment's start position, unaligned).
+void segment_predictions(const CaseSpec& cs, const SeriesSegment& seg, const SimulationResult& run, double* out) {
+  for (std::size_t k = seg.first; k < seg.last; ++k) {
+    const std::string key = cs.quantities[k].key.substr(0, cs.quantities[k].key.find('@'));
+    std::function<double(const SimulationRecord&)> f;
+    if (key == "heading_deg") f = [](const SimulationRecord& r) { return r.state(kYaw) / kDeg; };
+    if (key == "roll_deg") f = [](const SimulationRecord& r) { return r.state(kRoll) / kDeg; };
+    if (key == "yaw_rate_deg_s") f = [](const SimulationRecord& r) { return r.state(kR) / kDeg; };
+    if (key == "drift_deg") f = [](const SimulationRecord& r) { return drift_angle(r.state) / kDeg; };
+    if (key == "speed_m_s") f = [](const SimulationRecord& r) { return std::hypot(r.state(kU), r.state(kV)); };
+    if (key == "x_m") f = [&seg](const SimulationRecord& r) { return seg.x0_m + r.state(kX); };
+    if (key == "y_m") f = [&seg](const SimulationRecord& r) { return seg.y0_m + r.state(kY); };
+    out[k] = interpolate_record(run, cs.sample_time_s[k] - seg.start_s, f);
+  }
+}
+
+// One Gauss-Newton step of the segment's start velocities u, v, r together with its start
+// position and heading (which align_segment then fits exactly), from the track's values:
+// the sensitivities of the segment's predictions to u, v and r by forward differences
+// (steps 1e-3 of the speed, and of speed / length for r), the rotation kept exact. Sets the
+// start velocities of `setup`; returns why a run failed, or "".
+constexpr double kStartVelocityPriorSteps = 20.0;
+
+std::string fit_start_velocities(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model,
+                                 const ModelParameters<double>& params, ManoeuvreSetup& setup) {
+  const std::size_t m = seg.last - seg.first;
+  if (m == 0) return "";
+  const double speed = std::max(std::abs(setup.initial_u_m_s.value_or(setup.approach_speed_m_s)), 1e-3);
+  const double eps[3] = {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m};
+  // Columns: the base run, then u, v, r perturbed. Per quantity: its value, and for x_m, y_m
+  // the simulated position from the start (ax, ay).
+  Eigen::MatrixXd value(m, 4), ax(m, 4), ay(m, 4);
+  for (int col = 0; col < 4; ++col) {
+    ManoeuvreSetup s = setup;
+    if (col == 1) s.initial_u_m_s = *setup.initial_u_m_s + eps[0];
+    if (col == 2) s.initial_v_m_s = *setup.initial_v_m_s + eps[1];
+    if (col == 3) s.initial_r_rad_s = *setup.initial_r_rad_s + eps[2];
+    const ManoeuvreRun run = run_rudder_history(model, params, s, seg.time_s, seg.rudder_rad);
+    if (!run.result.completed)
+      return "the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
+    std::vector<double> v(cs.quantities.size(), kNan);
+    segment_predictions(cs, seg, run.result, v.data());
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t k = seg.first + i;
+      value(Eigen::Index(i), col) = v[k];
+      const double t = cs.sample_time_s[k] - seg.start_s;
+      ax(Eigen::Index(i), col) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kX); });
+      ay(Eigen::Index(i), col) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kY); });
+    }
+  }
+  bool reach[3] = {false, false, false};
+  std::vector<int> kind(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::string key = cs.quantities[seg.first + i].key.substr(0, cs.quantities[seg.first + i].key.find('@'));
+    kind[i] = key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : 3;
+    if (kind[i] < 3) reach[kind[i]] = true;
+  }
+  const bool on[6] = {true, true, true, reach[0], reach[1], reach[2] || (reach[0] && reach[1])};
+  // Unknowns: du, dv, dr (in units of eps), dx, dy, dpsi.
+  Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    const double c = std::cos(p(5)), sn = std::sin(p(5));
+    for (std::size_t i = 0; i < m; ++i) {
+      const QuantitySpec& q = cs.quantities[seg.first + i];
+      const Eigen::Index r = Eigen::Index(i);
+      const double w = q.weight / q.uncertainty;
+      Eigen::Matrix<double, 6, 1> j = Eigen::Matrix<double, 6, 1>::Zero();
+      double pred = 0.0;
+      auto lin = [&](const Eigen::MatrixXd& a, double& base, Eigen::Vector3d& d) {
+        base = a(r, 0);
+        for (int u = 0; u < 3; ++u) d(u) = a(r, u + 1) - a(r, 0);
+        base += d.dot(p.head<3>());
+      };
+      if (kind[i] < 2) {
+        double a0 = 0, b0 = 0;
+        Eigen::Vector3d da, db;
+        lin(ax, a0, da);
+        lin(ay, b0, db);
+        if (kind[i] == 0) {
+          pred = seg.x0_m + c * a0 - sn * b0 + p(3);
+          j.head<3>() = c * da - sn * db;
+          j(3) = 1.0;
+          j(5) = -sn * a0 - c * b0;
+        } else {
+          pred = seg.y0_m + sn * a0 + c * b0 + p(4);
+          j.head<3>() = sn * da + c * db;
+          j(4) = 1.0;
+          j(5) = c * a0 - sn * b0;
+        }
+      } else {
+        double v0 = 0;
+        Eigen::Vector3d dv;
+        lin(value, v0, dv);
+        pred = v0 + (kind[i] == 2 ? p(5) / kDeg : 0.0);
+        j.head<3>() = dv;
+        if (kind[i] == 2) j(5) = 1.0 / kDeg;
+      }
+      if (!std::isfinite(pred) || !j.allFinite()) continue;
+      j *= w;
+      h += j * j.transpose();
+      g += j * (w * (pred - q.measured));
+    }
+    // The track's values are a measurement of the start velocities: a prior of 2 % of the
+    // speed on u and v (20 steps) and of 0.02 speed / length on r, which keeps the step out
+    // of the directions the segment barely sees (sway on a straight stretch, which a shift
+    // of the start position mimics).
+    for (int u = 0; u < 3; ++u) {
+      h(u, u) += 1.0 / (kStartVelocityPriorSteps * kStartVelocityPriorSteps);
+      g(u) += p(u) / (kStartVelocityPriorSteps * kStartVelocityPriorSteps);
+    }
+    for (int u = 0; u < 6; ++u)
+      if (!on[u]) {
+        h.row(u).setZero();
+        h.col(u).setZero();
+        h(u, u) = 1.0;
+        g(u) = 0.0;
+      }
+    const Eigen::Matrix<double, 6, 1> step = -h.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    p += step;
+    if (step.head<3>().cwiseAbs().maxCoeff() < 1e-6 && std::abs(step(5)) < 1e-12) break;
+  }
+  setup.initial_u_m_s = *setup.initial_u_m_s + p(0) * eps[0];
+  setup.initial_v_m_s = *setup.initial_v_m_s + p(1) * eps[1];
+  setup.initial_r_rad_s = *setup.initial_r_rad_s + p(2) * eps[2];
+  return "";
+}
+
 // Predictions of one case into out[offset...]; returns an empty string or why it failed.
-std::string evaluate_case(const CaseSpec& cs, const SimulationModel& model, const ModelParameters<double>& params,
-                          double* out) {
+std::string evaluate_case(const CaseSpec& cs, const std::vector<SeriesSegment>* segments, const SimulationModel& model,
+                          const ModelParameters<double>& params, double* out) {
   const double lpp = model.ship.particulars.length_pp_m;
   const std::string where = cs.dataset + " " + cs.name;
   switch (cs.type) {
@@ -976,19 +1382,21 @@ std::string evaluate_case(const CaseSpec& cs, const SimulationModel& model, cons
       return "";
     }
     case CaseSpec::Type::kTimeSeries: {
-      const ManoeuvreRun run = run_rudder_history(model, params, cs.setup, cs.history_time_s, cs.history_rudder_rad);
-      if (!run.result.completed) return where + ": the run did not finish: " + run.result.message;
-      for (std::size_t k = 0; k < cs.quantities.size(); ++k) {
-        const std::string key = cs.quantities[k].key.substr(0, cs.quantities[k].key.find('@'));
-        std::function<double(const SimulationRecord&)> f;
-        if (key == "heading_deg") f = [](const SimulationRecord& r) { return r.state(kYaw) / kDeg; };
-        if (key == "roll_deg") f = [](const SimulationRecord& r) { return r.state(kRoll) / kDeg; };
-        if (key == "yaw_rate_deg_s") f = [](const SimulationRecord& r) { return r.state(kR) / kDeg; };
-        if (key == "drift_deg") f = [](const SimulationRecord& r) { return drift_angle(r.state) / kDeg; };
-        if (key == "speed_m_s") f = [](const SimulationRecord& r) { return std::hypot(r.state(kU), r.state(kV)); };
-        if (key == "x_m") f = [&cs](const SimulationRecord& r) { return cs.x0_m + r.state(kX); };
-        if (key == "y_m") f = [&cs](const SimulationRecord& r) { return cs.y0_m + r.state(kY); };
-        out[k] = interpolate_record(run.result, cs.sample_time_s[k], f);
+      if (!segments || segments->empty()) return where + ": the series has no segments";
+      for (const SeriesSegment& seg : *segments) {
+        SeriesSegment at = seg;
+        if (seg.aligned) {
+          // The start velocities (u, v, r) are nuisance parameters too: one Gauss-Newton step
+          // of them (with the position and heading) from the track's values, on sensitivities
+          // from three runs with each perturbed, then the run from there.
+          const std::string failed = fit_start_velocities(cs, seg, model, params, at.setup);
+          if (!failed.empty()) return where + ": " + failed;
+        }
+        const ManoeuvreRun run = run_rudder_history(model, params, at.setup, at.time_s, at.rudder_rad);
+        if (!run.result.completed)
+          return where + ": the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
+        segment_predictions(cs, at, run.result, out);
+        if (seg.aligned) align_segment(cs, at, run.result, out);
       }
       return "";
     }
@@ -1045,7 +1453,17 @@ Problem make_problem(const Campaign& c) {
                        "a run of " + format_number(cs.setup.duration_s) + " s");
   }
   const std::size_t n = p.measurements.size();
-  p.predict = [&c, base, offsets, n](const std::vector<double>& theta) {
+  // The series' segments, each from the state measured at its start (docs/calibration.md,
+  // "Segments"), planned once on the model as declared.
+  auto plans = std::make_shared<std::vector<SeriesPlan>>(c.cases.size());
+  for (std::size_t i = 0; i < c.cases.size(); ++i) {
+    const CaseSpec& cs = c.cases[i];
+    if (cs.type != CaseSpec::Type::kTimeSeries) continue;
+    (*plans)[i] = plan_segments(cs, *base);
+    p.notes.push_back((*plans)[i].note);
+    p.nuisance_parameters += (*plans)[i].nuisance;
+  }
+  p.predict = [&c, base, offsets, n, plans](const std::vector<double>& theta) {
     Prediction pr;
     pr.values.assign(n, kNan);
     std::shared_ptr<const SimulationModel> model = base;
@@ -1064,7 +1482,7 @@ Problem make_problem(const Campaign& c) {
     std::vector<std::string> failures(c.cases.size());
     parallel_for(c.cases.size(), c.threads, [&](std::size_t i) {
       try {
-        failures[i] = evaluate_case(c.cases[i], m, params, pr.values.data() + offsets[i]);
+        failures[i] = evaluate_case(c.cases[i], &(*plans)[i].segments, m, params, pr.values.data() + offsets[i]);
       } catch (const std::exception& e) {
         failures[i] = c.cases[i].dataset + " " + c.cases[i].name + ": " + e.what();
       }
@@ -1127,6 +1545,8 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["rudder_model"] = c.ship.forces.rudder.model;
   j["status"] = r.status;
   j["message"] = r.message;
+  // How each time series is simulated: its segments, their length and where it came from.
+  if (!p.notes.empty()) j["time_series_segments"] = p.notes;
   j["warnings"] = r.warnings;
   j["accept_budget_exhausted"] = c.fit.accept_budget_exhausted;
   j["optimizer"] = {{"global", c.fit.global_algorithm}, {"global_evaluations", c.fit.global_evaluations},

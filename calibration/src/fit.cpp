@@ -820,7 +820,7 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   // calibrated_theta) and uses no degree of freedom.
   int unfitted = 0;
   for (const ConstantResult& cr : r.constants) unfitted += cr.no_effect ? 1 : 0;
-  r.degrees_of_freedom = int(n) - int(m) + unfitted;
+  r.degrees_of_freedom = int(n) - int(m) + unfitted - problem.nuisance_parameters;
   r.reduced_chi2 = r.degrees_of_freedom > 0 ? r.objective_fit / r.degrees_of_freedom : 0.0;
   r.interval_basis = o.interval_basis == "auto" ? (r.degrees_of_freedom > 0 ? "residual" : "stated") : o.interval_basis;
   if (r.interval_basis == "residual" && r.degrees_of_freedom <= 0) r.interval_basis = "stated";

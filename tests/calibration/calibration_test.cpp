@@ -10,6 +10,7 @@
 #include <array>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "dissel/calibration/campaign.h"
 #include "dissel/calibration/fit.h"
 #include "dissel/core/error.h"
+#include "dissel/inverse/inverse.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/captive_signs.h"
@@ -33,6 +35,8 @@ namespace dissel::calibration {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 // Portable standard normal draws (Box-Muller on raw 64-bit draws).
 struct Normal {
@@ -877,19 +881,189 @@ TEST(TimeSeries, StartsFromTheMeasuredStateAtItsFirstSample) {
     for (std::size_t i = 0; i < p.measurements.size(); ++i) sum += std::pow(pr.values[i] - p.measurements[i].measured, 2);
     return std::sqrt(sum / double(p.measurements.size()));
   };
-  const double with_state = rms_heading_residual("ts_state.csv", csv(true, 1.0), "");
-  const double straight = rms_heading_residual("ts_straight.csv", csv(false, 1.0), "");
-  const double port = rms_heading_residual("ts_port.csv", csv(true, -1.0), R"(, "rudder_sign": -1)");
+  // One shooting from the first row ("whole"): its velocities from the file, or a straight approach.
+  const std::string whole = R"(, "segment_s": "whole")";
+  const double with_state = rms_heading_residual("ts_state.csv", csv(true, 1.0), whole);
+  const double straight = rms_heading_residual("ts_straight.csv", csv(false, 1.0), whole);
+  const double port = rms_heading_residual("ts_port.csv", csv(true, -1.0), whole + R"(, "rudder_sign": -1)");
+  // The default: a segment (the 30 s are shorter than one) from the state of local fits to the
+  // track, without the velocity columns.
+  const double fitted = rms_heading_residual("ts_fitted.csv", csv(false, 1.0), "");
   std::cout << "heading residual RMS: from the measured state " << with_state << " deg, from a straight approach "
-            << straight << " deg, port-positive file " << port << " deg\n";
-  EXPECT_LT(with_state, 0.5);  // measured 0.21 deg: the roll and heave, and the rudder between its 2 Hz samples, are not in the file
+            << straight << " deg, port-positive file " << port << " deg, from the track's fitted state " << fitted << " deg\n";
+  // Measured 0.0059 deg: the roll and heave are not in the file (0.21 deg while the measured
+  // rudder angle went through the steering gear as an order).
+  EXPECT_LT(with_state, 0.02);
   EXPECT_GT(straight, 5 * with_state);
+  // Measured 0.051 deg: the velocities from the track (a line at the record's start).
+  EXPECT_LT(fitted, 0.1);
   EXPECT_NEAR(port, with_state, 1e-9);
   // A rudder_sign other than +-1 is refused.
   expect_input_error(minimal_campaign(R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])",
                                       R"([{"type": "time_series", "file": ")" + write_temp("ts_s.csv", csv(true, 1.0)) +
                                           R"(", "speed_m_s": 1.1725, "rudder_sign": 2, "channels": {"heading_deg": 0.5}}])"),
                      "+1 (rudder positive to starboard) or -1");
+}
+
+// ---- Segments (issue 16): a hard twin for the time series. The "measured" runs are 310 s
+// zigzags of a course-unstable ship (the KVLCC2 L7 MMG ship with N'r -0.030 for -0.049 and
+// f_alpha 3.2 for 2.747), simulated with hull derivatives that the fit does not reach
+// (N'vvr -0.20 for -0.294, Y'vvv -1.30 for -1.607: model error), sampled at 2 Hz with noise
+// on every channel (position 0.02 m, heading 0.1 deg, yaw rate 0.05 deg/s, roll 0.05 deg,
+// rudder 0.1 deg), the model released 1.5 % slow and yawing a little.
+// The fit (f_alpha and N'r, from the published values) on the 20/20 and the 10/10; judged
+// on the manoeuvres it did not see: the 35 deg turn's tactical diameter and the 15/15's
+// first overshoot, against the truth ship's.
+struct SeriesTwin {
+  nlohmann::json truth_json;
+  Ship truth;
+  std::string zz20, zz10;  // the CSV files
+};
+
+SeriesTwin make_series_twin(std::uint64_t seed) {
+  SeriesTwin t;
+  std::ifstream in(test::project_path("data/ships/kvlcc2-l7.json"));
+  t.truth_json = nlohmann::json::parse(in);
+  t.truth_json["forces"]["rudder"]["mmg"]["f_alpha"] = 3.2;
+  auto& h = t.truth_json["forces"]["hull"]["mmg"];
+  h["n_r"] = -0.030;
+  h["n_vvr"] = -0.20;
+  h["y_vvv"] = -1.30;
+  t.truth = parse_ship_text(t.truth_json.dump(), "truth.json", test::project_path("data/ships"));
+  const SimulationModel model = build_simulation_model(t.truth);
+  Normal noise(seed);
+  auto series = [&](double rudder_deg, const std::string& name) {
+    ManoeuvreSetup setup;
+    setup.approach_speed_m_s = 1.1725;
+    setup.approach_time_s = 10;
+    setup.duration_s = 300;
+    setup.integrator.time_step_s = 0.05;
+    setup.output_interval_s = 0.5;
+    // As a model is released from the carriage: 1.5 % slow and yawing a little (the
+    // propeller at the nominal speed's self-propulsion rate).
+    setup.initial_u_m_s = 0.985 * 1.1725;
+    setup.initial_v_m_s = 0.004;
+    setup.initial_r_rad_s = 0.08 * kDeg;
+    const ManoeuvreRun run = run_zigzag(model, model.parameters, setup, rudder_deg * kDeg, std::abs(rudder_deg) * kDeg);
+    EXPECT_TRUE(run.result.completed);
+    std::ostringstream o;
+    o << "time_s,rudder_deg,heading_deg,x_m,y_m,yaw_rate_deg_s,roll_deg\n" << std::setprecision(10);
+    for (const SimulationRecord& r : run.result.records) {
+      o << r.time_s << "," << r.state(kRudder) / kDeg + 0.1 * noise() << "," << r.state(kYaw) / kDeg + 0.1 * noise() << ",";
+      o << r.state(kX) + 0.02 * noise() << "," << r.state(kY) + 0.02 * noise() << "," << r.state(kR) / kDeg + 0.05 * noise();
+      o << "," << r.state(kRoll) / kDeg + 0.05 * noise();
+      o << "\n";
+    }
+    return write_temp(name, o.str());
+  };
+  t.zz20 = series(20, "twin_zz20_" + std::to_string(seed) + ".csv");
+  t.zz10 = series(-10, "twin_zz10_" + std::to_string(seed) + ".csv");
+  return t;
+}
+
+std::string series_twin_campaign(const SeriesTwin& t, const std::string& segment) {
+  const std::string set = R"(, "speed_m_s": 1.1725, "time_step_s": 0.05, "output_interval_s": 0.5)" + segment +
+                          R"(, "channels": {"heading_deg": 0.1, "x_m": 0.02, "y_m": 0.02, "yaw_rate_deg_s": 0.05}})";
+  return R"({"ship": ")" + test::project_path("data/ships/kvlcc2-l7.json") + R"(",
+    "constants": [{"name": "/forces/rudder/mmg/f_alpha", "lower": 1.5, "upper": 4.5},
+                  {"name": "/forces/hull/mmg/n_r", "lower": -0.07, "upper": -0.02}],
+    "data": [{"type": "time_series", "name": "zz20", "file": ")" + t.zz20 + R"(")" + set +
+         R"(, {"type": "time_series", "name": "zz10", "file": ")" + t.zz10 + R"(")" + set + R"(],
+    "optimizer": {"global": "GN_DIRECT_L", "global_evaluations": 60, "local": "LN_BOBYQA", "local_evaluations": 300, "threads": 0},
+    "statistics": {"interval_basis": "stated", "cross_validation": "none"}})";
+}
+
+// The unseen manoeuvres of a ship: the 35 deg port turn's tactical diameter [L] and the
+// 15/15 zigzag's first overshoot [deg].
+std::array<double, 2> unseen_measures(const Ship& ship) {
+  const SimulationModel m = build_simulation_model(ship);
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.integrator.time_step_s = 0.05;
+  setup.output_interval_s = 0.25;
+  setup.duration_s = 200;
+  setup.stop_after_heading_change_rad = 190 * kDeg;
+  const ManoeuvreRun turn = run_turning(m, m.parameters, setup, -35 * kDeg);
+  const TurningMeasures tm = turning_measures(track_samples(turn.result), turn.execute_time_s, "twin");
+  setup.stop_after_heading_change_rad.reset();
+  setup.duration_s = 120;
+  const ManoeuvreRun zz = run_zigzag(m, m.parameters, setup, 15 * kDeg, 15 * kDeg);
+  const ZigzagMeasures zm = zigzag_measures(track_samples(zz.result), zz.execute_time_s, 15 * kDeg, 15 * kDeg, "twin");
+  return {tm.tactical_diameter_m ? *tm.tactical_diameter_m / ship.particulars.length_pp_m : kNan,
+          zm.first_overshoot_rad ? *zm.first_overshoot_rad / kDeg : kNan};
+}
+
+struct SeriesFit {
+  std::vector<double> theta;
+  std::array<double, 2> unseen{};
+  std::string status, note;
+  double reduced_chi2 = 0;
+};
+
+SeriesFit fit_series_twin(const SeriesTwin& t, const std::string& segment) {
+  const Campaign c = parse_campaign_text(series_twin_campaign(t, segment), "series-twin.json", {});
+  const Problem p = make_problem(c);
+  const FitResult r = fit(p, c.fit, "series-twin.json");
+  SeriesFit out;
+  out.status = r.status;
+  for (const auto& k : r.constants) out.theta.push_back(k.value);
+  out.unseen = unseen_measures(ship_with_constants(c, out.theta));
+  out.note = p.notes.empty() ? "" : p.notes.front();
+  out.reduced_chi2 = r.reduced_chi2;
+  return out;
+}
+
+TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {
+  const SeriesTwin t = make_series_twin(31);
+  {
+    const SimulationModel m = build_simulation_model(t.truth);
+    const double rps = self_propulsion_rps(m, m.parameters, 1.1725);
+    EXPECT_GT(linearised_scales(m, m.parameters, 1.1725, rps).unstable_rate_1_s, 0.003) << "the truth ship is course-unstable";
+  }
+  const std::array<double, 2> truth = unseen_measures(t.truth);
+  const std::array<double, 2> declared = unseen_measures(load_ship(test::project_path("data/ships/kvlcc2-l7.json")));
+  const SeriesFit seg = fit_series_twin(t, "");
+  const SeriesFit whole = fit_series_twin(t, R"(, "segment_s": "whole")");
+  std::cout << std::setprecision(4) << "truth: f_alpha 3.2, N'r -0.030; TD " << truth[0] << " L, 15/15 overshoot " << truth[1]
+            << " deg\ndeclared: TD " << declared[0] << " L, overshoot " << declared[1] << " deg\n";
+  for (const auto* f : {&seg, &whole})
+    std::cout << (f == &seg ? "segments" : "one shooting") << " (" << f->note << "): " << f->status << ", f_alpha "
+              << f->theta[0] << ", N'r " << f->theta[1] << ", reduced chi2 " << f->reduced_chi2 << "; TD " << f->unseen[0]
+              << " L, overshoot " << f->unseen[1] << " deg\n";
+  ASSERT_EQ(seg.status, "converged");
+  ASSERT_EQ(whole.status, "converged");
+  EXPECT_NE(seg.note.find("segments of about 20.37"), std::string::npos) << seg.note;  // one yaw time constant
+  EXPECT_NE(whole.note.find("one shooting"), std::string::npos) << whole.note;
+  // Measured: segments f_alpha 3.148, N'r -0.0270, reduced chi2 1.4; one shooting 3.451,
+  // -0.0338, 3141. The segments' residuals are at the noise; one shooting's are the drift.
+  // Under the hull model error the best constants are not the truth's, but near it.
+  EXPECT_NEAR(seg.theta[0], 3.2, 0.1);
+  EXPECT_NEAR(seg.theta[1], -0.030, 0.004);
+  EXPECT_LT(std::abs(seg.theta[0] - 3.2), 0.5 * std::abs(whole.theta[0] - 3.2));
+  EXPECT_LT(seg.reduced_chi2, 3.0);
+  EXPECT_GT(whole.reduced_chi2, 100 * seg.reduced_chi2);
+  // The unseen 15/15 overshoot (truth 10.84 deg): segments 11.44, one shooting 9.24,
+  // declared 7.79. The tactical diameter (truth 2.33 L): 2.45 and 2.50 L, declared 3.10 L.
+  EXPECT_LT(std::abs(seg.unseen[1] - truth[1]), 0.5 * std::abs(whole.unseen[1] - truth[1]));
+  EXPECT_LT(std::abs(seg.unseen[1] - truth[1]), 0.25 * std::abs(declared[1] - truth[1]));
+  EXPECT_LT(std::abs(seg.unseen[0] - truth[0]), std::abs(whole.unseen[0] - truth[0]));
+  EXPECT_LT(std::abs(seg.unseen[0] - truth[0]), 0.3 * std::abs(declared[0] - truth[0]));
+}
+
+// The table of docs/calibration.md ("Segments"): the same twin fitted with segments of 10 to
+// 160 s and with one shooting. A measurement, run by hand:
+//   build/bin/calibration_test --gtest_also_run_disabled_tests --gtest_filter='*SegmentLengthTable*'
+TEST(TimeSeries, DISABLED_SegmentLengthTable) {
+  const SeriesTwin t = make_series_twin(31);
+  const std::array<double, 2> truth = unseen_measures(t.truth);
+  std::cout << std::setprecision(4) << "truth: f_alpha 3.2, N'r -0.030; TD " << truth[0] << " L, 15/15 overshoot "
+            << truth[1] << " deg\n| segment_s | segments (zz20) | f_alpha | N'r | reduced chi2 | TD [L] | 15/15 overshoot [deg] |\n";
+  for (const char* L : {"10", "20.37", "40", "81.5", "160", "\"whole\""}) {
+    const SeriesFit f = fit_series_twin(t, std::string(R"(, "segment_s": )") + L);
+    const std::size_t at = f.note.find(": ");
+    std::cout << "| " << L << " | " << f.note.substr(at + 2, f.note.find(" (") - at - 2) << " | " << f.theta[0] << " | "
+              << f.theta[1] << " | " << f.reduced_chi2 << " | " << f.unseen[0] << " | " << f.unseen[1] << " |\n";
+  }
 }
 
 TEST(BadInput, TimeSeriesFaultsNameTheFileLineAndColumn) {

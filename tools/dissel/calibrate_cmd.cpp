@@ -109,6 +109,7 @@ void register_calibrate_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
     if (!fo.checkpoint_path.empty() && !o->keep_checkpoint && r.status == "converged")
       std::filesystem::remove(fo.checkpoint_path, ec);
     print_summary(c, r);
+    for (const std::string& note : problem.notes) std::cout << "  " << note << "\n";
     return calibration::constants_usable(r.status, c.fit.accept_budget_exhausted) ? 0 : 3;
   });
 }

@@ -72,14 +72,9 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
   s.output_interval_s = o.output_interval_s;
   s.integrator.method = o.integrator;
   s.integrator.time_step_s = o.time_step_s;
-  if (o.tolerance) {
-    if (o.integrator != "dopri5")
-      throw InputError("command line", "--tolerance", "the adaptive integrator (--integrator dopri5)",
-                       "--integrator " + o.integrator);
-    if (!(std::isfinite(*o.tolerance) && *o.tolerance > 0.0 && *o.tolerance < 1.0))
-      throw InputError("command line", "--tolerance", "a tolerance between 0 and 1", csv_number(*o.tolerance));
-    s.integrator.relative_tolerance = s.integrator.absolute_tolerance = *o.tolerance;
-  }
+  if (o.tolerance)
+    apply_tolerance(s.integrator, *o.tolerance, "command line", "--tolerance", "--integrator " + o.integrator,
+                    "--integrator dopri5");
   return s;
 }
 

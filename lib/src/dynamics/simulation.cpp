@@ -84,6 +84,7 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
     ++result.rhs_evaluations;
     Commands<double> c;
     c.rudder_order_rad = rudder.order_rad(std::min(t_stage, stage_limit), state);
+    c.rudder_angle_prescribed = setup.rudder_angle_prescribed;
     c.propeller_rps = setup.propeller_rps;
     return state_derivative(model, params, state, c, ws);
   };
@@ -92,8 +93,10 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
     r.time_s = t;
     r.state = state;
     r.rudder_order_rad = rudder.order_rad(t, state);
+    if (setup.rudder_angle_prescribed) r.state(kRudder) = r.rudder_order_rad;
     Commands<double> c;
     c.rudder_order_rad = r.rudder_order_rad;
+    c.rudder_angle_prescribed = setup.rudder_angle_prescribed;
     c.propeller_rps = setup.propeller_rps;
     state_derivative(model, params, state, c, ws, &r.forces);
     result.records.push_back(r);

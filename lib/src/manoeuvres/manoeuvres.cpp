@@ -27,7 +27,10 @@ ManoeuvreRun run(const SimulationModel& model, const ModelParameters<double>& pa
   if (setup.initial_u_m_s) s.initial_state(kU) = *setup.initial_u_m_s;
   if (setup.initial_v_m_s) s.initial_state(kV) = *setup.initial_v_m_s;
   if (setup.initial_r_rad_s) s.initial_state(kR) = *setup.initial_r_rad_s;
+  if (setup.initial_roll_rad) s.initial_state(kRoll) = *setup.initial_roll_rad;
+  if (setup.initial_roll_rate_rad_s) s.initial_state(kP) = *setup.initial_roll_rate_rad_s;
   s.initial_state(kRudder) = initial_rudder_rad;
+  s.rudder_angle_prescribed = setup.rudder_angle_prescribed;
   s.propeller_rps = approach_rps(model, params, setup, out.propeller_rps_solved);
   s.duration_s = duration;
   s.output_interval_s = setup.output_interval_s;

@@ -94,4 +94,13 @@ void check_rudder_order(const Ship& ship, double order_deg, const std::string& s
   }
 }
 
+void apply_tolerance(IntegratorOptions& integrator, double tolerance, const std::string& source, const std::string& where,
+                     const std::string& integrator_spelled, const std::string& dopri5_spelled) {
+  if (integrator.method != "dopri5")
+    throw InputError(source, where, "the adaptive integrator (" + dopri5_spelled + ")", integrator_spelled);
+  if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0))
+    throw InputError(source, where, "a tolerance between 0 and 1", format_number(tolerance));
+  integrator.relative_tolerance = integrator.absolute_tolerance = tolerance;
+}
+
 }  // namespace dissel

@@ -68,6 +68,17 @@ struct CaseSpec {
   double x0_m = 0, y0_m = 0;
   std::string file;  // time series: the CSV it was read from (errors name it)
   std::vector<QuantitySpec> quantities;
+  // Time series: the measured track, one value per row (NaN for an empty cell; an empty
+  // vector for a column the file lacks), from which each segment's start state is taken;
+  // and the segments asked for: "segment_s" a length [s], "whole" one shooting from the
+  // first row, or neither (the default: segments of kSegmentYawTimeConstants of the ship's
+  // yaw time constant where the file has x_m, y_m and heading_deg, else one shooting).
+  struct Track {
+    std::vector<double> x_m, y_m, heading_rad, u_m_s, v_m_s, r_rad_s, roll_rad;
+  } track;
+  std::optional<double> segment_s;
+  bool one_shooting = false;
+  std::string segment_source, segment_pointer;  // the campaign file and where it sets segment_s
 };
 
 // A data-set offset (docs/calibration.md, "Data-set offsets"): the Y0, N0, K0 (or X0) of a

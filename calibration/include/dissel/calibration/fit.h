@@ -73,6 +73,13 @@ struct Problem {
   // Identifies the problem in a checkpoint file (any text that changes with the data, the
   // constants and the model); a checkpoint with another fingerprint is refused.
   std::string fingerprint;
+  // What the problem chose that a reader of the results should know (e.g. how each time
+  // series is cut into segments); written to the summary.
+  std::vector<std::string> notes;
+  // Parameters that predict fits by itself at every evaluation (profiled out, as the offsets
+  // are, e.g. the start position and heading of each time-series segment): they take degrees
+  // of freedom, dof = n - constants - offsets - nuisance_parameters.
+  int nuisance_parameters = 0;
 };
 
 struct FitOptions {

@@ -114,6 +114,10 @@ struct SimulationSetup {
   // output record, when the caller has what it needs. The records up to there are exactly
   // those of the full run.
   std::function<bool(const SimulationRecord&)> stop_after;
+  // The program gives the blade's actual angle (a measured rudder history), not an order
+  // that the steering gear follows: the forces see it directly, and each record's rudder
+  // state is it.
+  bool rudder_angle_prescribed = false;
 };
 
 SimulationResult simulate(const SimulationModel& model, const ModelParameters<double>& params,

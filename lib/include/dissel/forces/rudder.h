@@ -122,8 +122,11 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     // straightening of the hull ahead of the blade.
     T v_r = v_local.y();
     if (trailing_edge_x_m && i < trailing_edge_x_m->size()) {
-      // The lattice's onset is sway and yaw only: v + r (x_TE - x_G).
-      const T te_sway = k.velocity.y() + k.angular_velocity.z() * T((*trailing_edge_x_m)[i] - cog_hull_m.x());
+      // The lattice's onset (forces/dissel_hull.h) is the sway, yaw and roll of the hull:
+      // at the blade's depth the stern profile moves sideways at v + r (x_TE - x_G) - p z_R,
+      // z_R the blade's height over G in the ship frame (the y part of v + omega x r).
+      const T te_sway = k.velocity.y() + k.angular_velocity.z() * T((*trailing_edge_x_m)[i] - cog_hull_m.x()) -
+                        k.angular_velocity.x() * r.z();
       v_r -= params.hull_lift_fraction * te_sway;
     }
     const T beta_r = atan2(v_r, u_r);

@@ -29,6 +29,11 @@ struct ManoeuvreSetup {
   // state, e.g. a time series cut from a manoeuvre); unset: the straight approach,
   // u = approach speed, v = r = 0.
   std::optional<double> initial_u_m_s, initial_v_m_s, initial_r_rad_s;
+  // The first state's roll angle and roll rate where known; unset: the rest state's.
+  std::optional<double> initial_roll_rad, initial_roll_rate_rad_s;
+  // A rudder history only: its angles are the blade's measured angle, applied as they are
+  // (SimulationSetup::rudder_angle_prescribed), not orders through the steering gear.
+  bool rudder_angle_prescribed = false;
 };
 
 struct ManoeuvreRun {

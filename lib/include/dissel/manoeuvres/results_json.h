@@ -32,4 +32,12 @@ nlohmann::json simulation_result_json(const Ship& ship, const ManoeuvreSetup& se
 // flag, the file's field or the argument that gave it (the CLI's exit code 2).
 void check_rudder_order(const Ship& ship, double order_deg, const std::string& source, const std::string& where);
 
+// The adaptive integrator's error tolerance asked for by a user, set as both the relative and
+// the absolute tolerance of `integrator` (the rules of the CLI's --tolerance and the Python
+// module's tolerance=): refused, InputError(source, where, ...), with any integrator but
+// dopri5 (`integrator_spelled` is how the user chose the one in use, e.g. "--integrator rk4",
+// and `dopri5_spelled` how to choose dopri5) and outside (0, 1).
+void apply_tolerance(IntegratorOptions& integrator, double tolerance, const std::string& source, const std::string& where,
+                     const std::string& integrator_spelled, const std::string& dopri5_spelled);
+
 }  // namespace dissel
