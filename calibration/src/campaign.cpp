@@ -1,6 +1,7 @@
 #include "dissel/calibration/campaign.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <cmath>
@@ -943,6 +944,9 @@ struct SeriesSegment {
   // such nuisance parameters that is (those the channels reach).
   bool aligned = false;
   int nuisance = 0;
+  // Aligned segments: the changes of each quantity's value and of the simulated position from
+  // the start (ax, ay) for steps of the start u, v, r (velocity_steps), m x 3.
+  Eigen::MatrixXd d_value, d_ax, d_ay;
 };
 struct SeriesPlan {
   std::vector<SeriesSegment> segments;
@@ -1215,39 +1219,92 @@ void segment_predictions(const CaseSpec& cs, const SeriesSegment& seg, const Sim
   }
 }
 
-// One Gauss-Newton step of the segment's start velocities u, v, r together with its start
-// position and heading (which align_segment then fits exactly), from the track's values:
-// the sensitivities of the segment's predictions to u, v and r by forward differences
-// (steps 1e-3 of the speed, and of speed / length for r), the rotation kept exact. Sets the
-// start velocities of `setup`; returns why a run failed, or "".
+// A run of a segment from `setup`: per quantity its value and the simulated position from
+// the start (ax, ay). Returns why the run failed, or "".
+std::string segment_columns(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model,
+                            const ModelParameters<double>& params, const ManoeuvreSetup& setup, Eigen::VectorXd& value,
+                            Eigen::VectorXd& ax, Eigen::VectorXd& ay) {
+  const std::size_t m = seg.last - seg.first;
+  const ManoeuvreRun run = run_rudder_history(model, params, setup, seg.time_s, seg.rudder_rad);
+  if (!run.result.completed) return "the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
+  std::vector<double> v(cs.quantities.size(), kNan);
+  segment_predictions(cs, seg, run.result, v.data());
+  value.resize(Eigen::Index(m));
+  ax.resize(Eigen::Index(m));
+  ay.resize(Eigen::Index(m));
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t k = seg.first + i;
+    value(Eigen::Index(i)) = v[k];
+    const double t = cs.sample_time_s[k] - seg.start_s;
+    ax(Eigen::Index(i)) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kX); });
+    ay(Eigen::Index(i)) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kY); });
+  }
+  return "";
+}
+
+// The steps of the start velocities' differences: 1e-3 of the speed for u and v, 1e-3 of
+// speed / length for r.
+std::array<double, 3> velocity_steps(const SimulationModel& model, const ManoeuvreSetup& setup) {
+  const double speed = std::max(std::abs(setup.initial_u_m_s.value_or(setup.approach_speed_m_s)), 1e-3);
+  return {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m};
+}
+
+// The sensitivities of a segment's predictions to its start u, v and r (forward differences),
+// once, on the model as declared: they change little with the constants, and computing them
+// at every evaluation would triple its cost. Throws InputError naming the file where the
+// declared ship cannot run the segment.
+void freeze_sensitivities(const CaseSpec& cs, SeriesSegment& seg, const SimulationModel& model) {
+  if (seg.last == seg.first) return;
+  const std::array<double, 3> eps = velocity_steps(model, seg.setup);
+  Eigen::VectorXd value, ax, ay;
+  auto run = [&](const ManoeuvreSetup& setup, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd& b) {
+    const std::string failed = segment_columns(cs, seg, model, model.parameters, setup, v, a, b);
+    if (!failed.empty())
+      throw InputError(cs.file, "the segment from " + format_number(seg.start_s) + " s",
+                       "a segment that the declared ship can run from the track's state", failed);
+  };
+  run(seg.setup, value, ax, ay);
+  const Eigen::Index m = value.size();
+  seg.d_value.resize(m, 3);
+  seg.d_ax.resize(m, 3);
+  seg.d_ay.resize(m, 3);
+  for (int u = 0; u < 3; ++u) {
+    ManoeuvreSetup s = seg.setup;
+    if (u == 0) s.initial_u_m_s = *s.initial_u_m_s + eps[0];
+    if (u == 1) s.initial_v_m_s = *s.initial_v_m_s + eps[1];
+    if (u == 2) s.initial_r_rad_s = *s.initial_r_rad_s + eps[2];
+    Eigen::VectorXd v, a, b;
+    run(s, v, a, b);
+    seg.d_value.col(u) = v - value;
+    seg.d_ax.col(u) = a - ax;
+    seg.d_ay.col(u) = b - ay;
+  }
+}
+
+// The prior on the start velocities about the track's values, in steps (velocity_steps).
 constexpr double kStartVelocityPriorSteps = 20.0;
 
+// One Gauss-Newton step of the segment's start velocities u, v, r together with its start
+// position and heading (which align_segment then fits exactly), from the track's values: on
+// the run from the track's state with the constants being tried, and the frozen
+// sensitivities (freeze_sensitivities), the rotation kept exact. Sets the start velocities
+// of `setup`; returns why the run failed, or "".
 std::string fit_start_velocities(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model,
                                  const ModelParameters<double>& params, ManoeuvreSetup& setup) {
   const std::size_t m = seg.last - seg.first;
   if (m == 0) return "";
-  const double speed = std::max(std::abs(setup.initial_u_m_s.value_or(setup.approach_speed_m_s)), 1e-3);
-  const double eps[3] = {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m};
-  // Columns: the base run, then u, v, r perturbed. Per quantity: its value, and for x_m, y_m
-  // the simulated position from the start (ax, ay).
+  const std::array<double, 3> eps = velocity_steps(model, setup);
+  Eigen::VectorXd base_value, base_ax, base_ay;
+  const std::string failed = segment_columns(cs, seg, model, params, setup, base_value, base_ax, base_ay);
+  if (!failed.empty()) return failed;
   Eigen::MatrixXd value(m, 4), ax(m, 4), ay(m, 4);
-  for (int col = 0; col < 4; ++col) {
-    ManoeuvreSetup s = setup;
-    if (col == 1) s.initial_u_m_s = *setup.initial_u_m_s + eps[0];
-    if (col == 2) s.initial_v_m_s = *setup.initial_v_m_s + eps[1];
-    if (col == 3) s.initial_r_rad_s = *setup.initial_r_rad_s + eps[2];
-    const ManoeuvreRun run = run_rudder_history(model, params, s, seg.time_s, seg.rudder_rad);
-    if (!run.result.completed)
-      return "the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
-    std::vector<double> v(cs.quantities.size(), kNan);
-    segment_predictions(cs, seg, run.result, v.data());
-    for (std::size_t i = 0; i < m; ++i) {
-      const std::size_t k = seg.first + i;
-      value(Eigen::Index(i), col) = v[k];
-      const double t = cs.sample_time_s[k] - seg.start_s;
-      ax(Eigen::Index(i), col) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kX); });
-      ay(Eigen::Index(i), col) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kY); });
-    }
+  value.col(0) = base_value;
+  ax.col(0) = base_ax;
+  ay.col(0) = base_ay;
+  for (int u = 0; u < 3; ++u) {
+    value.col(u + 1) = base_value + seg.d_value.col(u);
+    ax.col(u + 1) = base_ax + seg.d_ax.col(u);
+    ay.col(u + 1) = base_ay + seg.d_ay.col(u);
   }
   bool reach[3] = {false, false, false};
   std::vector<int> kind(m);
@@ -1387,8 +1444,8 @@ std::string evaluate_case(const CaseSpec& cs, const std::vector<SeriesSegment>* 
         SeriesSegment at = seg;
         if (seg.aligned) {
           // The start velocities (u, v, r) are nuisance parameters too: one Gauss-Newton step
-          // of them (with the position and heading) from the track's values, on sensitivities
-          // from three runs with each perturbed, then the run from there.
+          // of them (with the position and heading) from the track's values, on the frozen
+          // sensitivities, then the run from there: two runs per segment.
           const std::string failed = fit_start_velocities(cs, seg, model, params, at.setup);
           if (!failed.empty()) return where + ": " + failed;
         }
@@ -1460,6 +1517,8 @@ Problem make_problem(const Campaign& c) {
     const CaseSpec& cs = c.cases[i];
     if (cs.type != CaseSpec::Type::kTimeSeries) continue;
     (*plans)[i] = plan_segments(cs, *base);
+    for (SeriesSegment& seg : (*plans)[i].segments)
+      if (seg.aligned) freeze_sensitivities(cs, seg, *base);
     p.notes.push_back((*plans)[i].note);
     p.nuisance_parameters += (*plans)[i].nuisance;
   }

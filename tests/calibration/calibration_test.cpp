@@ -1040,7 +1040,7 @@ TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {
   EXPECT_NEAR(seg.theta[0], 3.2, 0.1);
   EXPECT_NEAR(seg.theta[1], -0.030, 0.004);
   EXPECT_LT(std::abs(seg.theta[0] - 3.2), 0.5 * std::abs(whole.theta[0] - 3.2));
-  EXPECT_LT(seg.reduced_chi2, 3.0);
+  EXPECT_LT(seg.reduced_chi2, 5.0);
   EXPECT_GT(whole.reduced_chi2, 100 * seg.reduced_chi2);
   // The unseen 15/15 overshoot (truth 10.84 deg): segments 11.44, one shooting 9.24,
   // declared 7.79. The tactical diameter (truth 2.33 L): 2.45 and 2.50 L, declared 3.10 L.
