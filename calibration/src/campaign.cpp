@@ -940,12 +940,13 @@ struct SeriesSegment {
   double x0_m = 0.0, y0_m = 0.0;           // the start position, earth frame
   std::vector<double> time_s, rudder_rad;  // the rudder from the start, times from 0
   std::size_t first = 0, last = 0;         // its quantities, [first, last) of the case's
-  // Its start position and heading fitted to its measurements (align_segment), and how many
-  // such nuisance parameters that is (those the channels reach).
+  // Its start position, heading and velocities fitted to its measurements
+  // (fit_start_velocities), and how many such nuisance parameters that is (those the
+  // channels reach).
   bool aligned = false;
   int nuisance = 0;
   // Aligned segments: the changes of each quantity's value and of the simulated position from
-  // the start (ax, ay) for steps of the start u, v, r (velocity_steps), m x 3.
+  // the start (ax, ay) for steps of the start unknowns (start_unknowns), m x 3 or m x 5.
   Eigen::MatrixXd d_value, d_ax, d_ay;
 };
 struct SeriesPlan {
@@ -1043,7 +1044,7 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
   const double dt_median = steps[steps.size() / 2];
   // The local fits reach over +-(the faster sway-yaw time constant, at most a quarter of a
   // segment), and at least three samples: the start values from which the segment's start
-  // state is fitted (fit_start_velocities, align_segment).
+  // state is fitted (fit_start_velocities).
   const double half_window = std::max(3.0 * dt_median, std::min(ls.fast_time_constant_s, 0.25 * length));
   const int n = int(time.size());
   int a = 0;
@@ -1100,7 +1101,11 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
       reach[2] = reach[2] || key == "heading_deg";
     }
     seg.aligned = true;
-    seg.nuisance = seg.last > seg.first ? 3 + int(reach[0]) + int(reach[1]) + int(reach[2] || (reach[0] && reach[1])) : 0;
+    bool roll = false;
+    for (std::size_t k = seg.first; k < seg.last; ++k) roll = roll || cs.quantities[k].key.rfind("roll_deg@", 0) == 0;
+    seg.nuisance = seg.last > seg.first
+                       ? (roll ? 5 : 3) + int(reach[0]) + int(reach[1]) + int(reach[2] || (reach[0] && reach[1]))
+                       : 0;
     plan.nuisance += seg.nuisance;
     plan.segments.push_back(std::move(seg));
     a = b;
@@ -1127,79 +1132,6 @@ double interpolate_record(const SimulationResult& r, double t, const std::functi
       return (1 - a) * f(rec[i - 1]) + a * f(rec[i]);
     }
   return t <= rec.back().time_s + 1e-9 ? f(rec.back()) : kNan;
-}
-
-// The start position and heading of a segment are nuisance parameters fitted with the
-// constants (multiple shooting, docs/calibration.md "Segments"): the simulated stretch is
-// moved by (dx, dy) and turned about its start by dpsi, which is exactly the run from the
-// start state so shifted (in calm water the equations of motion do not depend on the position
-// or the heading), to the least squares of the segment's measured positions and headings.
-// Gauss-Newton on the three, with no run repeated; the other channels are unchanged by them.
-void align_segment(const CaseSpec& cs, const SeriesSegment& seg, const SimulationResult& run, double* out) {
-  struct Row {
-    int kind;  // 0 x_m, 1 y_m, 2 heading_deg
-    std::size_t k;
-    double ax, ay, heading_deg, measured, w;
-  };
-  std::vector<Row> rows;
-  bool active[3] = {false, false, false};
-  for (std::size_t k = seg.first; k < seg.last; ++k) {
-    const QuantitySpec& q = cs.quantities[k];
-    const std::string key = q.key.substr(0, q.key.find('@'));
-    const int kind = key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : -1;
-    if (kind < 0) continue;
-    Row r{kind, k, 0.0, 0.0, out[k], q.measured, q.weight / q.uncertainty};
-    if (kind < 2) {
-      const double t = cs.sample_time_s[k] - seg.start_s;
-      r.ax = interpolate_record(run, t, [](const SimulationRecord& s) { return s.state(kX); });
-      r.ay = interpolate_record(run, t, [](const SimulationRecord& s) { return s.state(kY); });
-    }
-    active[kind] = true;
-    rows.push_back(r);
-  }
-  if (rows.empty()) return;
-  const bool turn = active[2] || (active[0] && active[1]);
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // dx [m], dy [m], dpsi [rad]
-  auto residual = [&](const Row& r, const Eigen::Vector3d& x, Eigen::Vector3d* jac) {
-    const double c = std::cos(x(2)), sn = std::sin(x(2));
-    double pred = 0.0;
-    Eigen::Vector3d j = Eigen::Vector3d::Zero();
-    if (r.kind == 0) {
-      pred = seg.x0_m + c * r.ax - sn * r.ay + x(0);
-      j << 1.0, 0.0, -sn * r.ax - c * r.ay;
-    } else if (r.kind == 1) {
-      pred = seg.y0_m + sn * r.ax + c * r.ay + x(1);
-      j << 0.0, 1.0, c * r.ax - sn * r.ay;
-    } else {
-      pred = r.heading_deg + x(2) / kDeg;
-      j << 0.0, 0.0, 1.0 / kDeg;
-    }
-    if (jac) *jac = r.w * j;
-    return pred;
-  };
-  for (int it = 0; it < 10; ++it) {
-    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (const Row& r : rows) {
-      Eigen::Vector3d j;
-      const double res = r.w * (residual(r, p, &j) - r.measured);
-      h += j * j.transpose();
-      g += j * res;
-    }
-    const bool on[3] = {active[0], active[1], turn};
-    for (int i = 0; i < 3; ++i)
-      if (!on[i]) {
-        h.row(i).setZero();
-        h.col(i).setZero();
-        h(i, i) = 1.0;
-        g(i) = 0.0;
-      }
-    const Eigen::Vector3d step = -h.ldlt().solve(g);
-    if (!step.allFinite()) return;
-    p += step;
-    if (std::abs(step(0)) + std::abs(step(1)) < 1e-10 && std::abs(step(2)) < 1e-12) break;
-  }
-  for (const Row& r : rows) out[r.k] = residual(r, p, nullptr);
 }
 
 // The segment's predictions of its quantities from a run from its start (positions at the
@@ -1242,20 +1174,43 @@ std::string segment_columns(const CaseSpec& cs, const SeriesSegment& seg, const 
   return "";
 }
 
-// The steps of the start velocities' differences: 1e-3 of the speed for u and v, 1e-3 of
-// speed / length for r.
-std::array<double, 3> velocity_steps(const SimulationModel& model, const ManoeuvreSetup& setup) {
-  const double speed = std::max(std::abs(setup.initial_u_m_s.value_or(setup.approach_speed_m_s)), 1e-3);
-  return {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m};
+// The start-state unknowns of a segment, beyond its position and heading: u, v, r, and where
+// the segment measures the roll, the roll angle and rate (a lightly damped roll keeps a start
+// error over much of a segment). Their difference steps: 1e-3 of the speed for u and v, of
+// speed / length for r, 1e-3 rad for the roll and 1e-3 rad/s for its rate; and the prior's
+// width in steps: 2 % of the speed (0.02 U/L on r) about the track's values, which keeps them
+// out of directions a segment barely sees (sway on a straight stretch, mimicked by a shift of
+// the start position); the roll's is wide (the roll channel determines it).
+struct StartUnknowns {
+  int count = 3;
+  std::array<double, 5> step{};
+  std::array<double, 5> prior_steps{20.0, 20.0, 20.0, 1000.0, 1000.0};
+};
+StartUnknowns start_unknowns(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model) {
+  StartUnknowns u;
+  const double speed = std::max(std::abs(seg.setup.initial_u_m_s.value_or(seg.setup.approach_speed_m_s)), 1e-3);
+  u.step = {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m, 1e-3, 1e-3};
+  for (std::size_t k = seg.first; k < seg.last; ++k)
+    if (cs.quantities[k].key.rfind("roll_deg@", 0) == 0) u.count = 5;
+  return u;
+}
+ManoeuvreSetup stepped_start(const ManoeuvreSetup& s0, const StartUnknowns& u, int which) {
+  ManoeuvreSetup s = s0;
+  if (which == 0) s.initial_u_m_s = *s.initial_u_m_s + u.step[0];
+  if (which == 1) s.initial_v_m_s = *s.initial_v_m_s + u.step[1];
+  if (which == 2) s.initial_r_rad_s = *s.initial_r_rad_s + u.step[2];
+  if (which == 3) s.initial_roll_rad = s.initial_roll_rad.value_or(0.0) + u.step[3];
+  if (which == 4) s.initial_roll_rate_rad_s = s.initial_roll_rate_rad_s.value_or(0.0) + u.step[4];
+  return s;
 }
 
-// The sensitivities of a segment's predictions to its start u, v and r (forward differences),
+// The sensitivities of a segment's predictions to its start unknowns (forward differences),
 // once, on the model as declared: they change little with the constants, and computing them
-// at every evaluation would triple its cost. Throws InputError naming the file where the
+// at every evaluation would multiply its cost. Throws InputError naming the file where the
 // declared ship cannot run the segment.
 void freeze_sensitivities(const CaseSpec& cs, SeriesSegment& seg, const SimulationModel& model) {
   if (seg.last == seg.first) return;
-  const std::array<double, 3> eps = velocity_steps(model, seg.setup);
+  const StartUnknowns unknowns = start_unknowns(cs, seg, model);
   Eigen::VectorXd value, ax, ay;
   auto run = [&](const ManoeuvreSetup& setup, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd& b) {
     const std::string failed = segment_columns(cs, seg, model, model.parameters, setup, v, a, b);
@@ -1265,47 +1220,34 @@ void freeze_sensitivities(const CaseSpec& cs, SeriesSegment& seg, const Simulati
   };
   run(seg.setup, value, ax, ay);
   const Eigen::Index m = value.size();
-  seg.d_value.resize(m, 3);
-  seg.d_ax.resize(m, 3);
-  seg.d_ay.resize(m, 3);
-  for (int u = 0; u < 3; ++u) {
-    ManoeuvreSetup s = seg.setup;
-    if (u == 0) s.initial_u_m_s = *s.initial_u_m_s + eps[0];
-    if (u == 1) s.initial_v_m_s = *s.initial_v_m_s + eps[1];
-    if (u == 2) s.initial_r_rad_s = *s.initial_r_rad_s + eps[2];
+  seg.d_value.resize(m, unknowns.count);
+  seg.d_ax.resize(m, unknowns.count);
+  seg.d_ay.resize(m, unknowns.count);
+  for (int u = 0; u < unknowns.count; ++u) {
     Eigen::VectorXd v, a, b;
-    run(s, v, a, b);
+    run(stepped_start(seg.setup, unknowns, u), v, a, b);
     seg.d_value.col(u) = v - value;
     seg.d_ax.col(u) = a - ax;
     seg.d_ay.col(u) = b - ay;
   }
 }
 
-// The prior on the start velocities about the track's values, in steps (velocity_steps).
-constexpr double kStartVelocityPriorSteps = 20.0;
-
-// One Gauss-Newton step of the segment's start velocities u, v, r together with its start
-// position and heading (which align_segment then fits exactly), from the track's values: on
-// the run from the track's state with the constants being tried, and the frozen
-// sensitivities (freeze_sensitivities), the rotation kept exact. Sets the start velocities
-// of `setup`; returns why the run failed, or "".
+// The predictions of an aligned segment, out[first..last): the run from the track's state
+// with the constants being tried, corrected to first order in the start unknowns (u, v, r,
+// and the roll and its rate where measured) on the frozen sensitivities
+// (freeze_sensitivities), and moved and turned by the start position and heading (exact: in
+// calm water a run moved and turned about its start is the run from the moved start, so they
+// cost no run); all fitted to the segment's measurements by Gauss-Newton on this model, with
+// the priors of start_unknowns. One run per segment. Returns why the run failed, or "".
 std::string fit_start_velocities(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model,
-                                 const ModelParameters<double>& params, ManoeuvreSetup& setup) {
+                                 const ModelParameters<double>& params, double* out) {
   const std::size_t m = seg.last - seg.first;
   if (m == 0) return "";
-  const std::array<double, 3> eps = velocity_steps(model, setup);
-  Eigen::VectorXd base_value, base_ax, base_ay;
-  const std::string failed = segment_columns(cs, seg, model, params, setup, base_value, base_ax, base_ay);
+  Eigen::VectorXd value, ax, ay;
+  const std::string failed = segment_columns(cs, seg, model, params, seg.setup, value, ax, ay);
   if (!failed.empty()) return failed;
-  Eigen::MatrixXd value(m, 4), ax(m, 4), ay(m, 4);
-  value.col(0) = base_value;
-  ax.col(0) = base_ax;
-  ay.col(0) = base_ay;
-  for (int u = 0; u < 3; ++u) {
-    value.col(u + 1) = base_value + seg.d_value.col(u);
-    ax.col(u + 1) = base_ax + seg.d_ax.col(u);
-    ay.col(u + 1) = base_ay + seg.d_ay.col(u);
-  }
+  const StartUnknowns unknowns = start_unknowns(cs, seg, model);
+  const int nv = int(seg.d_value.cols()), n = nv + 3, ix = nv, iy = nv + 1, ipsi = nv + 2;
   bool reach[3] = {false, false, false};
   std::vector<int> kind(m);
   for (std::size_t i = 0; i < m; ++i) {
@@ -1313,76 +1255,76 @@ std::string fit_start_velocities(const CaseSpec& cs, const SeriesSegment& seg, c
     kind[i] = key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : 3;
     if (kind[i] < 3) reach[kind[i]] = true;
   }
-  const bool on[6] = {true, true, true, reach[0], reach[1], reach[2] || (reach[0] && reach[1])};
-  // Unknowns: du, dv, dr (in units of eps), dx, dy, dpsi.
-  Eigen::Matrix<double, 6, 1> p = Eigen::Matrix<double, 6, 1>::Zero();
-  for (int it = 0; it < 10; ++it) {
-    Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    const double c = std::cos(p(5)), sn = std::sin(p(5));
-    for (std::size_t i = 0; i < m; ++i) {
-      const QuantitySpec& q = cs.quantities[seg.first + i];
-      const Eigen::Index r = Eigen::Index(i);
-      const double w = q.weight / q.uncertainty;
-      Eigen::Matrix<double, 6, 1> j = Eigen::Matrix<double, 6, 1>::Zero();
-      double pred = 0.0;
-      auto lin = [&](const Eigen::MatrixXd& a, double& base, Eigen::Vector3d& d) {
-        base = a(r, 0);
-        for (int u = 0; u < 3; ++u) d(u) = a(r, u + 1) - a(r, 0);
-        base += d.dot(p.head<3>());
-      };
-      if (kind[i] < 2) {
-        double a0 = 0, b0 = 0;
-        Eigen::Vector3d da, db;
-        lin(ax, a0, da);
-        lin(ay, b0, db);
-        if (kind[i] == 0) {
-          pred = seg.x0_m + c * a0 - sn * b0 + p(3);
-          j.head<3>() = c * da - sn * db;
-          j(3) = 1.0;
-          j(5) = -sn * a0 - c * b0;
-        } else {
-          pred = seg.y0_m + sn * a0 + c * b0 + p(4);
-          j.head<3>() = sn * da + c * db;
-          j(4) = 1.0;
-          j(5) = c * a0 - sn * b0;
+  std::vector<bool> on(std::size_t(n), true);
+  on[std::size_t(ix)] = reach[0];
+  on[std::size_t(iy)] = reach[1];
+  on[std::size_t(ipsi)] = reach[2] || (reach[0] && reach[1]);
+  // Unknowns: the start-state steps (in units of their step), then dx, dy [m], dpsi [rad].
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
+  // The prediction of quantity i at p, and its gradient.
+  auto predict = [&](std::size_t i, const Eigen::VectorXd& x, Eigen::VectorXd* jac) {
+    const Eigen::Index r = Eigen::Index(i);
+    const Eigen::VectorXd sv = x.head(nv);
+    const double c = std::cos(x(ipsi)), sn = std::sin(x(ipsi));
+    double pred = 0.0;
+    if (jac) jac->setZero(n);
+    if (kind[i] < 2) {
+      const double a0 = ax(r) + seg.d_ax.row(r).dot(sv), b0 = ay(r) + seg.d_ay.row(r).dot(sv);
+      if (kind[i] == 0) {
+        pred = seg.x0_m + c * a0 - sn * b0 + x(ix);
+        if (jac) {
+          jac->head(nv) = c * seg.d_ax.row(r).transpose() - sn * seg.d_ay.row(r).transpose();
+          (*jac)(ix) = 1.0;
+          (*jac)(ipsi) = -sn * a0 - c * b0;
         }
       } else {
-        double v0 = 0;
-        Eigen::Vector3d dv;
-        lin(value, v0, dv);
-        pred = v0 + (kind[i] == 2 ? p(5) / kDeg : 0.0);
-        j.head<3>() = dv;
-        if (kind[i] == 2) j(5) = 1.0 / kDeg;
+        pred = seg.y0_m + sn * a0 + c * b0 + x(iy);
+        if (jac) {
+          jac->head(nv) = sn * seg.d_ax.row(r).transpose() + c * seg.d_ay.row(r).transpose();
+          (*jac)(iy) = 1.0;
+          (*jac)(ipsi) = c * a0 - sn * b0;
+        }
       }
+    } else {
+      pred = value(r) + seg.d_value.row(r).dot(sv) + (kind[i] == 2 ? x(ipsi) / kDeg : 0.0);
+      if (jac) {
+        jac->head(nv) = seg.d_value.row(r).transpose();
+        if (kind[i] == 2) (*jac)(ipsi) = 1.0 / kDeg;
+      }
+    }
+    return pred;
+  };
+  for (int it = 0; it < 10; ++it) {
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n), j(n);
+    for (std::size_t i = 0; i < m; ++i) {
+      const QuantitySpec& q = cs.quantities[seg.first + i];
+      const double w = q.weight / q.uncertainty;
+      const double pred = predict(i, p, &j);
       if (!std::isfinite(pred) || !j.allFinite()) continue;
       j *= w;
       h += j * j.transpose();
       g += j * (w * (pred - q.measured));
     }
-    // The track's values are a measurement of the start velocities: a prior of 2 % of the
-    // speed on u and v (20 steps) and of 0.02 speed / length on r, which keeps the step out
-    // of the directions the segment barely sees (sway on a straight stretch, which a shift
-    // of the start position mimics).
-    for (int u = 0; u < 3; ++u) {
-      h(u, u) += 1.0 / (kStartVelocityPriorSteps * kStartVelocityPriorSteps);
-      g(u) += p(u) / (kStartVelocityPriorSteps * kStartVelocityPriorSteps);
+    // The track's values are a measurement of the start state: the priors.
+    for (int u = 0; u < nv; ++u) {
+      const double w2 = 1.0 / (unknowns.prior_steps[std::size_t(u)] * unknowns.prior_steps[std::size_t(u)]);
+      h(u, u) += w2;
+      g(u) += w2 * p(u);
     }
-    for (int u = 0; u < 6; ++u)
-      if (!on[u]) {
+    for (int u = 0; u < n; ++u)
+      if (!on[std::size_t(u)]) {
         h.row(u).setZero();
         h.col(u).setZero();
         h(u, u) = 1.0;
         g(u) = 0.0;
       }
-    const Eigen::Matrix<double, 6, 1> step = -h.ldlt().solve(g);
+    const Eigen::VectorXd step = -h.ldlt().solve(g);
     if (!step.allFinite()) break;
     p += step;
-    if (step.head<3>().cwiseAbs().maxCoeff() < 1e-6 && std::abs(step(5)) < 1e-12) break;
+    if (step.head(nv).cwiseAbs().maxCoeff() < 1e-6 && std::abs(step(ipsi)) < 1e-12) break;
   }
-  setup.initial_u_m_s = *setup.initial_u_m_s + p(0) * eps[0];
-  setup.initial_v_m_s = *setup.initial_v_m_s + p(1) * eps[1];
-  setup.initial_r_rad_s = *setup.initial_r_rad_s + p(2) * eps[2];
+  for (std::size_t i = 0; i < m; ++i) out[seg.first + i] = predict(i, p, nullptr);
   return "";
 }
 
@@ -1441,19 +1383,18 @@ std::string evaluate_case(const CaseSpec& cs, const std::vector<SeriesSegment>* 
     case CaseSpec::Type::kTimeSeries: {
       if (!segments || segments->empty()) return where + ": the series has no segments";
       for (const SeriesSegment& seg : *segments) {
-        SeriesSegment at = seg;
         if (seg.aligned) {
-          // The start velocities (u, v, r) are nuisance parameters too: one Gauss-Newton step
-          // of them (with the position and heading) from the track's values, on the frozen
-          // sensitivities, then the run from there: two runs per segment.
-          const std::string failed = fit_start_velocities(cs, seg, model, params, at.setup);
+          // The start position, heading and velocities are nuisance parameters fitted with
+          // the constants: one run from the track's state, corrected to first order in the
+          // start velocities on the frozen sensitivities, the position and heading exact.
+          const std::string failed = fit_start_velocities(cs, seg, model, params, out);
           if (!failed.empty()) return where + ": " + failed;
+          continue;
         }
-        const ManoeuvreRun run = run_rudder_history(model, params, at.setup, at.time_s, at.rudder_rad);
+        const ManoeuvreRun run = run_rudder_history(model, params, seg.setup, seg.time_s, seg.rudder_rad);
         if (!run.result.completed)
           return where + ": the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
-        segment_predictions(cs, at, run.result, out);
-        if (seg.aligned) align_segment(cs, at, run.result, out);
+        segment_predictions(cs, seg, run.result, out);
       }
       return "";
     }

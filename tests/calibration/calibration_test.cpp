@@ -895,7 +895,7 @@ TEST(TimeSeries, StartsFromTheMeasuredStateAtItsFirstSample) {
   // rudder angle went through the steering gear as an order).
   EXPECT_LT(with_state, 0.02);
   EXPECT_GT(straight, 5 * with_state);
-  // Measured 0.051 deg: the velocities from the track (a line at the record's start).
+  // Measured 0.042 deg: the start state from the track (a line at the record's start), fitted.
   EXPECT_LT(fitted, 0.1);
   EXPECT_NEAR(port, with_state, 1e-9);
   // A rudder_sign other than +-1 is refused.
@@ -1034,15 +1034,15 @@ TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {
   ASSERT_EQ(whole.status, "converged");
   EXPECT_NE(seg.note.find("segments of about 20.37"), std::string::npos) << seg.note;  // one yaw time constant
   EXPECT_NE(whole.note.find("one shooting"), std::string::npos) << whole.note;
-  // Measured: segments f_alpha 3.185, N'r -0.0276, reduced chi2 2.7; one shooting 3.451,
+  // Measured: segments f_alpha 3.156, N'r -0.0273, reduced chi2 1.4; one shooting 3.451,
   // -0.0338, 3141. The segments' residuals are at the noise; one shooting's are the drift.
   // Under the hull model error the best constants are not the truth's, but near it.
   EXPECT_NEAR(seg.theta[0], 3.2, 0.1);
   EXPECT_NEAR(seg.theta[1], -0.030, 0.004);
   EXPECT_LT(std::abs(seg.theta[0] - 3.2), 0.5 * std::abs(whole.theta[0] - 3.2));
-  EXPECT_LT(seg.reduced_chi2, 5.0);
+  EXPECT_LT(seg.reduced_chi2, 3.0);
   EXPECT_GT(whole.reduced_chi2, 100 * seg.reduced_chi2);
-  // The unseen 15/15 overshoot (truth 10.84 deg): segments 11.19, one shooting 9.24,
+  // The unseen 15/15 overshoot (truth 10.84 deg): segments 11.35, one shooting 9.24,
   // declared 7.79. The tactical diameter (truth 2.33 L): 2.45 and 2.50 L, declared 3.10 L.
   EXPECT_LT(std::abs(seg.unseen[1] - truth[1]), 0.5 * std::abs(whole.unseen[1] - truth[1]));
   EXPECT_LT(std::abs(seg.unseen[1] - truth[1]), 0.25 * std::abs(declared[1] - truth[1]));
