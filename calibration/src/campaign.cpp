@@ -1118,7 +1118,8 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
                                   format_number(ls.yaw_time_constant_s) + " s, the default") +
               "), each from the state of local quadratic fits over +-" + format_number(half_window) +
               " s of the measured track, its start position, heading and velocities fitted (" + std::to_string(plan.nuisance) +
-              " nuisance parameters)";
+              " nuisance parameters). Its constants' intervals are too narrow: on a twin their 95 % intervals "
+              "held the truth in 48-76 % of 50 trials (docs/calibration.md, \"Segments\")";
   return plan;
 }
 

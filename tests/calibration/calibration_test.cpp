@@ -920,15 +920,17 @@ struct SeriesTwin {
   std::string zz20, zz10;  // the CSV files
 };
 
-SeriesTwin make_series_twin(std::uint64_t seed) {
+SeriesTwin make_series_twin(std::uint64_t seed, bool model_error = true) {
   SeriesTwin t;
   std::ifstream in(test::project_path("data/ships/kvlcc2-l7.json"));
   t.truth_json = nlohmann::json::parse(in);
   t.truth_json["forces"]["rudder"]["mmg"]["f_alpha"] = 3.2;
   auto& h = t.truth_json["forces"]["hull"]["mmg"];
   h["n_r"] = -0.030;
-  h["n_vvr"] = -0.20;
-  h["y_vvv"] = -1.30;
+  if (model_error) {
+    h["n_vvr"] = -0.20;
+    h["y_vvv"] = -1.30;
+  }
   t.truth = parse_ship_text(t.truth_json.dump(), "truth.json", test::project_path("data/ships"));
   const SimulationModel model = build_simulation_model(t.truth);
   Normal noise(seed);
@@ -1048,6 +1050,37 @@ TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {
   EXPECT_LT(std::abs(seg.unseen[1] - truth[1]), 0.25 * std::abs(declared[1] - truth[1]));
   EXPECT_LT(std::abs(seg.unseen[0] - truth[0]), std::abs(whole.unseen[0] - truth[0]));
   EXPECT_LT(std::abs(seg.unseen[0] - truth[0]), 0.3 * std::abs(declared[0] - truth[0]));
+}
+
+// The coverage of the segments' 95 % intervals in repeated trials (docs/calibration.md,
+// "Segments"): the twin without model error (so the truth is a point the model can reach),
+// 50 noise draws, each fitted with the default segments; counts the intervals of f_alpha and
+// N'r that hold the truth. A measurement, run by hand (about 2 min):
+//   build/bin/calibration_test --gtest_also_run_disabled_tests --gtest_filter='*SegmentIntervalCoverage*'
+TEST(TimeSeries, DISABLED_SegmentIntervalCoverage) {
+  const double truth[2] = {3.2, -0.030};
+  int hits[2] = {0, 0}, draws = 0;
+  double se_sum[2] = {0, 0}, s1[2] = {0, 0}, s2[2] = {0, 0};
+  for (std::uint64_t d = 0; d < 50; ++d) {
+    const SeriesTwin t = make_series_twin(1000 + d, false);
+    const Campaign c = parse_campaign_text(series_twin_campaign(t, ""), "series-twin.json", {});
+    const FitResult r = fit(make_problem(c), c.fit, "series-twin.json");
+    if (r.status != "converged") continue;
+    ++draws;
+    for (int k = 0; k < 2; ++k) {
+      const ConstantResult& x = r.constants[std::size_t(k)];
+      if (x.interval_low && x.interval_high) hits[k] += *x.interval_low <= truth[k] && truth[k] <= *x.interval_high;
+      se_sum[k] += x.standard_error.value_or(0.0);
+      s1[k] += x.value;
+      s2[k] += x.value * x.value;
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double mean = s1[k] / draws, sd = std::sqrt(std::max(0.0, s2[k] / draws - mean * mean));
+    std::cout << (k ? "N'r" : "f_alpha") << ": " << hits[k] << " of " << draws << " intervals hold the truth; mean "
+              << mean << " (truth " << truth[k] << "), scatter " << sd << ", mean standard error " << se_sum[k] / draws
+              << "\n";
+  }
 }
 
 // The table of docs/calibration.md ("Segments"): the same twin fitted with segments of 10 to
