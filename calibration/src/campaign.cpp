@@ -499,9 +499,7 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
   cs.track.v_m_s = column("v_m_s", 1.0);
   cs.track.r_rad_s = column("yaw_rate_deg_s", kDeg);
   cs.track.roll_rad = column("roll_deg", kDeg);
-  cs.segment_source = ch.source();
   if (auto v = d.optional("segment_s")) {
-    cs.segment_pointer = v->pointer();
     if (v->json().is_string()) {
       (void)v->choice({"whole"});
       cs.one_shooting = true;
@@ -932,6 +930,26 @@ Ship calibrated_ship(const Campaign& c, const FitResult& r, const std::string& m
 
 namespace {
 
+// The start-state unknowns of a segment, beyond its position and heading: u, v, r, and where
+// the segment measures the roll, the roll angle and rate (a lightly damped roll keeps a start
+// error over much of a segment). Their difference steps: 1e-3 of the speed for u and v, of
+// speed / length for r, 1e-3 rad for the roll and 1e-3 rad/s for its rate; and the prior's
+// width in steps: 2 % of the speed (0.02 U/L on r) about the track's values, which keeps them
+// out of directions a segment barely sees (sway on a straight stretch, mimicked by a shift of
+// the start position); the roll's is wide (the roll channel determines it).
+struct StartUnknowns {
+  int count = 3;
+  std::array<double, 5> step{};
+  std::array<double, 5> prior_steps{20.0, 20.0, 20.0, 1000.0, 1000.0};
+};
+StartUnknowns start_unknowns(const ManoeuvreSetup& setup, bool roll, const SimulationModel& model) {
+  StartUnknowns u;
+  const double speed = std::max(std::abs(setup.initial_u_m_s.value_or(setup.approach_speed_m_s)), 1e-3);
+  u.step = {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m, 1e-3, 1e-3};
+  u.count = roll ? 5 : 3;
+  return u;
+}
+
 // One stretch of a time series simulated on its own: from the state measured at its start,
 // under the measured rudder from there (times from the segment's start).
 struct SeriesSegment {
@@ -940,19 +958,21 @@ struct SeriesSegment {
   double x0_m = 0.0, y0_m = 0.0;           // the start position, earth frame
   std::vector<double> time_s, rudder_rad;  // the rudder from the start, times from 0
   std::size_t first = 0, last = 0;         // its quantities, [first, last) of the case's
-  // Its start position, heading and velocities fitted to its measurements
-  // (fit_start_velocities), and how many such nuisance parameters that is (those the
-  // channels reach).
+  // Its start state fitted to its measurements (fit_start_velocities): the start unknowns,
+  // then the position x, y and the heading where the channels reach them (`moves`).
   bool aligned = false;
-  int nuisance = 0;
+  StartUnknowns unknowns;
+  std::array<bool, 3> moves{};
+  // Per quantity of the segment: 0 x_m, 1 y_m, 2 heading_deg, 3 another channel.
+  std::vector<int> kind;
   // Aligned segments: the changes of each quantity's value and of the simulated position from
-  // the start (ax, ay) for steps of the start unknowns (start_unknowns), m x 3 or m x 5.
+  // the start (ax, ay) for steps of the start unknowns, m x unknowns.count.
   Eigen::MatrixXd d_value, d_ax, d_ay;
+  int nuisance() const { return unknowns.count + int(moves[0]) + int(moves[1]) + int(moves[2]); }
 };
 struct SeriesPlan {
   std::vector<SeriesSegment> segments;
-  double length_s = 0.0;
-  int nuisance = 0;  // the segments' fitted start positions and headings
+  int nuisance = 0;  // the segments' fitted start states, in all
   std::string note;  // what was chosen, for the summary
 };
 
@@ -980,8 +1000,8 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 // yaw rate takes to build up, and short enough that model error and a course-unstable ship's
 // divergence do not dominate a segment. Measured on a twin with model error
 // (docs/calibration.md, "Segments"): one time constant fits to a reduced chi2 of 1.4 where
-// four give 9.8 and one shooting 3141; the constants are within 0.5 % of each other from
-// 10 to 160 s segments, where one shooting's f_alpha is 10 % off.
+// four give 13 and one shooting 3141; f_alpha is within 1.7 % of the truth from 10 to 160 s
+// segments, where one shooting's is 8 % off.
 constexpr double kSegmentYawTimeConstants = 1.0;
 
 // A column's local polynomial fit at t0 over its finite samples: value and rate (NaN where the
@@ -1025,7 +1045,6 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
     seg.rudder_rad = cs.history_rudder_rad;
     seg.last = cs.quantities.size();
     plan.segments.push_back(std::move(seg));
-    plan.length_s = total;
     plan.note = "time series " + cs.dataset + ": one shooting over " + format_number(total) +
                 " s from the first row's state (" +
                 (cs.one_shooting ? std::string("segment_s \"whole\"")
@@ -1093,24 +1112,20 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
     seg.first = plan.segments.empty() ? 0 : plan.segments.back().last;
     seg.last = seg.first;
     while (seg.last < cs.sample_time_s.size() && (last || cs.sample_time_s[seg.last] <= t1 + 1e-9)) ++seg.last;
-    bool reach[3] = {false, false, false};
+    bool reach[3] = {false, false, false}, roll = false;
     for (std::size_t k = seg.first; k < seg.last; ++k) {
       const std::string key = cs.quantities[k].key.substr(0, cs.quantities[k].key.find('@'));
-      reach[0] = reach[0] || key == "x_m";
-      reach[1] = reach[1] || key == "y_m";
-      reach[2] = reach[2] || key == "heading_deg";
+      seg.kind.push_back(key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : 3);
+      if (seg.kind.back() < 3) reach[seg.kind.back()] = true;
+      roll = roll || key == "roll_deg";
     }
     seg.aligned = true;
-    bool roll = false;
-    for (std::size_t k = seg.first; k < seg.last; ++k) roll = roll || cs.quantities[k].key.rfind("roll_deg@", 0) == 0;
-    seg.nuisance = seg.last > seg.first
-                       ? (roll ? 5 : 3) + int(reach[0]) + int(reach[1]) + int(reach[2] || (reach[0] && reach[1]))
-                       : 0;
-    plan.nuisance += seg.nuisance;
+    seg.unknowns = start_unknowns(seg.setup, roll, model);
+    seg.moves = {reach[0], reach[1], reach[2] || (reach[0] && reach[1])};
+    if (seg.last > seg.first) plan.nuisance += seg.nuisance();
     plan.segments.push_back(std::move(seg));
     a = b;
   }
-  plan.length_s = length;
   plan.note = "time series " + cs.dataset + ": " + std::to_string(plan.segments.size()) + " segments of about " +
               format_number(length) + " s (" +
               (cs.segment_s ? std::string("segment_s")
@@ -1136,7 +1151,7 @@ double interpolate_record(const SimulationResult& r, double t, const std::functi
 }
 
 // The segment's predictions of its quantities from a run from its start (positions at the
-// segment's start position, unaligned).
+// segment's start position, unaligned), quantity k into out[k - seg.first].
 void segment_predictions(const CaseSpec& cs, const SeriesSegment& seg, const SimulationResult& run, double* out) {
   for (std::size_t k = seg.first; k < seg.last; ++k) {
     const std::string key = cs.quantities[k].key.substr(0, cs.quantities[k].key.find('@'));
@@ -1148,7 +1163,7 @@ void segment_predictions(const CaseSpec& cs, const SeriesSegment& seg, const Sim
     if (key == "speed_m_s") f = [](const SimulationRecord& r) { return std::hypot(r.state(kU), r.state(kV)); };
     if (key == "x_m") f = [&seg](const SimulationRecord& r) { return seg.x0_m + r.state(kX); };
     if (key == "y_m") f = [&seg](const SimulationRecord& r) { return seg.y0_m + r.state(kY); };
-    out[k] = interpolate_record(run, cs.sample_time_s[k] - seg.start_s, f);
+    out[k - seg.first] = interpolate_record(run, cs.sample_time_s[k] - seg.start_s, f);
   }
 }
 
@@ -1160,41 +1175,20 @@ std::string segment_columns(const CaseSpec& cs, const SeriesSegment& seg, const 
   const std::size_t m = seg.last - seg.first;
   const ManoeuvreRun run = run_rudder_history(model, params, setup, seg.time_s, seg.rudder_rad);
   if (!run.result.completed) return "the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
-  std::vector<double> v(cs.quantities.size(), kNan);
-  segment_predictions(cs, seg, run.result, v.data());
   value.resize(Eigen::Index(m));
-  ax.resize(Eigen::Index(m));
-  ay.resize(Eigen::Index(m));
+  segment_predictions(cs, seg, run.result, value.data());
+  // The simulated position from the start, for the position channels (the others: 0).
+  ax = Eigen::VectorXd::Zero(Eigen::Index(m));
+  ay = Eigen::VectorXd::Zero(Eigen::Index(m));
   for (std::size_t i = 0; i < m; ++i) {
-    const std::size_t k = seg.first + i;
-    value(Eigen::Index(i)) = v[k];
-    const double t = cs.sample_time_s[k] - seg.start_s;
+    if (seg.kind[i] > 1) continue;
+    const double t = cs.sample_time_s[seg.first + i] - seg.start_s;
     ax(Eigen::Index(i)) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kX); });
     ay(Eigen::Index(i)) = interpolate_record(run.result, t, [](const SimulationRecord& r) { return r.state(kY); });
   }
   return "";
 }
 
-// The start-state unknowns of a segment, beyond its position and heading: u, v, r, and where
-// the segment measures the roll, the roll angle and rate (a lightly damped roll keeps a start
-// error over much of a segment). Their difference steps: 1e-3 of the speed for u and v, of
-// speed / length for r, 1e-3 rad for the roll and 1e-3 rad/s for its rate; and the prior's
-// width in steps: 2 % of the speed (0.02 U/L on r) about the track's values, which keeps them
-// out of directions a segment barely sees (sway on a straight stretch, mimicked by a shift of
-// the start position); the roll's is wide (the roll channel determines it).
-struct StartUnknowns {
-  int count = 3;
-  std::array<double, 5> step{};
-  std::array<double, 5> prior_steps{20.0, 20.0, 20.0, 1000.0, 1000.0};
-};
-StartUnknowns start_unknowns(const CaseSpec& cs, const SeriesSegment& seg, const SimulationModel& model) {
-  StartUnknowns u;
-  const double speed = std::max(std::abs(seg.setup.initial_u_m_s.value_or(seg.setup.approach_speed_m_s)), 1e-3);
-  u.step = {1e-3 * speed, 1e-3 * speed, 1e-3 * speed / model.ship.particulars.length_pp_m, 1e-3, 1e-3};
-  for (std::size_t k = seg.first; k < seg.last; ++k)
-    if (cs.quantities[k].key.rfind("roll_deg@", 0) == 0) u.count = 5;
-  return u;
-}
 ManoeuvreSetup stepped_start(const ManoeuvreSetup& s0, const StartUnknowns& u, int which) {
   ManoeuvreSetup s = s0;
   if (which == 0) s.initial_u_m_s = *s.initial_u_m_s + u.step[0];
@@ -1211,7 +1205,7 @@ ManoeuvreSetup stepped_start(const ManoeuvreSetup& s0, const StartUnknowns& u, i
 // declared ship cannot run the segment.
 void freeze_sensitivities(const CaseSpec& cs, SeriesSegment& seg, const SimulationModel& model) {
   if (seg.last == seg.first) return;
-  const StartUnknowns unknowns = start_unknowns(cs, seg, model);
+  const StartUnknowns& unknowns = seg.unknowns;
   Eigen::VectorXd value, ax, ay;
   auto run = [&](const ManoeuvreSetup& setup, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd& b) {
     const std::string failed = segment_columns(cs, seg, model, model.parameters, setup, v, a, b);
@@ -1247,19 +1241,11 @@ std::string fit_start_velocities(const CaseSpec& cs, const SeriesSegment& seg, c
   Eigen::VectorXd value, ax, ay;
   const std::string failed = segment_columns(cs, seg, model, params, seg.setup, value, ax, ay);
   if (!failed.empty()) return failed;
-  const StartUnknowns unknowns = start_unknowns(cs, seg, model);
-  const int nv = int(seg.d_value.cols()), n = nv + 3, ix = nv, iy = nv + 1, ipsi = nv + 2;
-  bool reach[3] = {false, false, false};
-  std::vector<int> kind(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    const std::string key = cs.quantities[seg.first + i].key.substr(0, cs.quantities[seg.first + i].key.find('@'));
-    kind[i] = key == "x_m" ? 0 : key == "y_m" ? 1 : key == "heading_deg" ? 2 : 3;
-    if (kind[i] < 3) reach[kind[i]] = true;
-  }
+  const StartUnknowns& unknowns = seg.unknowns;
+  const std::vector<int>& kind = seg.kind;
+  const int nv = unknowns.count, n = nv + 3, ix = nv, iy = nv + 1, ipsi = nv + 2;
   std::vector<bool> on(std::size_t(n), true);
-  on[std::size_t(ix)] = reach[0];
-  on[std::size_t(iy)] = reach[1];
-  on[std::size_t(ipsi)] = reach[2] || (reach[0] && reach[1]);
+  for (int k = 0; k < 3; ++k) on[std::size_t(nv + k)] = seg.moves[std::size_t(k)];
   // Unknowns: the start-state steps (in units of their step), then dx, dy [m], dpsi [rad].
   Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
   // The prediction of quantity i at p, and its gradient.
@@ -1395,7 +1381,7 @@ std::string evaluate_case(const CaseSpec& cs, const std::vector<SeriesSegment>* 
         const ManoeuvreRun run = run_rudder_history(model, params, seg.setup, seg.time_s, seg.rudder_rad);
         if (!run.result.completed)
           return where + ": the run from " + format_number(seg.start_s) + " s did not finish: " + run.result.message;
-        segment_predictions(cs, seg, run.result, out);
+        segment_predictions(cs, seg, run.result, out + seg.first);
       }
       return "";
     }

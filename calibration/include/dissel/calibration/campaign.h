@@ -78,7 +78,6 @@ struct CaseSpec {
   } track;
   std::optional<double> segment_s;
   bool one_shooting = false;
-  std::string segment_source, segment_pointer;  // the campaign file and where it sets segment_s
 };
 
 // A data-set offset (docs/calibration.md, "Data-set offsets"): the Y0, N0, K0 (or X0) of a
