@@ -36,6 +36,16 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the dissel module")
 endif()
 set(PYBIND11_FINDPYTHON ON)
+# dissel sweep over MPI ranks (docs/sweep.md): optional, on where an MPI is installed
+# (Debian: libopenmpi-dev openmpi-bin); without it the sweep runs on threads only.
+if(DISSEL_BUILD_CLI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX QUIET)
+  option(DISSEL_WITH_MPI "Build dissel sweep with MPI (needs an MPI: Debian libopenmpi-dev)" ${MPI_CXX_FOUND})
+  if(DISSEL_WITH_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "DISSEL_WITH_MPI=ON needs an MPI (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
+endif()
 find_package(pybind11 2.6 CONFIG QUIET)
 option(DISSEL_BUILD_PYTHON "Build the Python module (needs pybind11)" ${pybind11_FOUND})
 if(DISSEL_BUILD_PYTHON)

@@ -20,3 +20,9 @@ add_custom_target(dissel_git_info
 add_dependencies(dissel_cli dissel_git_info)
 target_include_directories(dissel_cli PRIVATE ${DISSEL_GENERATED_DIR})
 target_compile_definitions(dissel_cli PRIVATE DISSEL_VERSION="${PROJECT_VERSION}")
+
+# dissel sweep's ranks (docs/sweep.md): only sweep_cmd.cpp includes mpi.h.
+if(DISSEL_WITH_MPI)
+  target_link_libraries(dissel_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(dissel_cli PRIVATE DISSEL_HAVE_MPI=1)
+endif()

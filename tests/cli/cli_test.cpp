@@ -47,10 +47,11 @@ class CliTest : public ::testing::Test {
   }
 
   // Runs `dissel ARGS` in the temporary folder; stdout and stderr are captured apart.
-  Result dissel(const std::string& args) const {
+  // `launcher`, when given, comes first on the command line (mpiexec and its flags).
+  Result dissel(const std::string& args, const std::string& launcher = "") const {
     const fs::path err_file = dir_ / "stderr.txt";
-    const std::string command = "cd " + quoted(dir_.string()) + " && " + quoted(DISSEL_CLI_PATH) +
-                                " " + args + " 2>" + quoted(err_file.string());
+    const std::string command = "cd " + quoted(dir_.string()) + " && " + launcher + (launcher.empty() ? "" : " ") +
+                                quoted(DISSEL_CLI_PATH) + " " + args + " 2>" + quoted(err_file.string());
     Result r;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (pipe == nullptr) return r;
@@ -804,5 +805,222 @@ TEST_F(CliTest, CalibrateExitsNonZeroWhenTheBudgetRunsOut) {
   EXPECT_NE(r.err.find("short/summary.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("budget_exhausted"), std::string::npos) << r.err;
 }
+
+// --- sweeps (manoeuvres/sweep.h, docs/sweep.md), on the KVLCC2's MMG model: 10 ms a case
+
+// The rows of a sweep.csv below its '#' header lines: the column names, then one map a row.
+std::vector<std::map<std::string, std::string>> sweep_rows(const fs::path& csv, std::vector<std::string>* columns = nullptr) {
+  std::istringstream in(read_text(csv));
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells(1);
+    bool quote = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote && c == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += '"', ++i;
+      else if (c == '"') quote = !quote;
+      else if (c == ',' && !quote) cells.emplace_back();
+      else cells.back() += c;
+    }
+    return cells;
+  };
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> cells = split(line);
+    if (names.empty()) {
+      names = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i) row[names[i]] = cells[i];
+    EXPECT_EQ(cells.size(), names.size()) << line;
+    rows.push_back(row);
+  }
+  if (columns) *columns = names;
+  return rows;
+}
+
+std::string kvlcc2_sweep(const std::string& ship, const std::string& rest) {
+  return R"({"ship": )" + Json(ship).dump() + ", " + rest + "}";
+}
+
+// Each row of a turning and a zigzag sweep is what the single command prints for that case,
+// to the last digit (the tables write the shortest text that reads back the same double).
+TEST_F(CliTest, SweepCasesEqualTheSingleCommands) {
+  const std::string ship = project_path("data/ships/kvlcc2-l7.json");
+  write_text(dir_ / "turning.json",
+             kvlcc2_sweep(ship, R"("manoeuvre": "turning", "settings": {"duration_s": 250},
+               "axes": {"speed_m_s": [1.0, 1.179], "rudder_deg": [-35, 20]},
+               "outputs": ["advance_lpp", "tactical_diameter_m", "steady_turning_diameter_lpp", "time_to_90_s"])"));
+  const Result t = dissel("sweep turning.json --out t --json --quiet");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  std::vector<std::string> columns;
+  const auto rows = sweep_rows(dir_ / "t" / "sweep.csv", &columns);
+  EXPECT_EQ(columns, (std::vector<std::string>{"case", "speed_m_s", "rudder_deg", "advance_lpp", "tactical_diameter_m",
+                                               "steady_turning_diameter_lpp", "time_to_90_s", "status", "message"}));
+  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> cases = {{"1.0", "-35"}, {"1.0", "20"}, {"1.179", "-35"}, {"1.179", "20"}};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(rows[i].at("speed_m_s"), cases[i].first);
+    EXPECT_EQ(rows[i].at("rudder_deg"), cases[i].second);
+    EXPECT_EQ(rows[i].at("status"), "ok");
+    const Result single = dissel("turning " + quoted(ship) + " --speed-m-s " + cases[i].first + " --rudder-deg " +
+                                 cases[i].second + " --duration-s 250 --json");
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const Json j = json_of(single);
+    for (const char* k : {"advance_lpp", "tactical_diameter_m", "steady_turning_diameter_lpp", "time_to_90_s"})
+      EXPECT_EQ(std::stod(rows[i].at(k)), j[k].get<double>()) << k;
+    // The case file holds the whole result of the command.
+    const Json stored = Json::parse(read_text(dir_ / "t" / "cases" / ("0000" + std::to_string(i) + ".json")));
+    EXPECT_EQ(stored["result"], j);
+  }
+  // The axes in the file's order (check_deg before rudder_deg), the last one fastest.
+  write_text(dir_ / "zigzag.json", kvlcc2_sweep(ship, R"("manoeuvre": "zigzag", "settings": {"speed_m_s": 1.179},
+               "axes": {"check_deg": [10, 20], "rudder_deg": [10, 20]}, "outputs": ["first_overshoot_deg", "second_overshoot_deg"])"));
+  const Result z = dissel("sweep zigzag.json --out z --threads 1 --quiet");
+  ASSERT_EQ(z.exit_code, 0) << z.err;
+  const auto zrows = sweep_rows(dir_ / "z" / "sweep.csv", &columns);
+  EXPECT_EQ(columns[1], "check_deg");
+  ASSERT_EQ(zrows.size(), 4u);
+  for (const auto& row : zrows) {
+    const Result single = dissel("zigzag " + quoted(ship) + " --speed-m-s 1.179 --rudder-deg " + row.at("rudder_deg") +
+                                 " --heading-deg " + row.at("check_deg") + " --json");
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const Json j = json_of(single);
+    EXPECT_EQ(std::stod(row.at("first_overshoot_deg")), j["first_overshoot_deg"].get<double>());
+    EXPECT_EQ(std::stod(row.at("second_overshoot_deg")), j["second_overshoot_deg"].get<double>());
+  }
+  EXPECT_EQ(zrows[1].at("check_deg"), "10");
+  EXPECT_EQ(zrows[1].at("rudder_deg"), "20");
+}
+
+// A second run skips every case whose stored file is valid for it, leaving the file as it
+// was, and redoes a missing, truncated or foreign one; a changed ship file redoes them all.
+TEST_F(CliTest, SweepResumesWhereItStoppedAndRedoesStaleCases) {
+  Json ship = Json::parse(read_text(project_path("data/ships/kvlcc2-l7.json")));
+  write_text(dir_ / "ship.json", ship.dump(2));
+  write_text(dir_ / "s.json", kvlcc2_sweep("ship.json", R"("manoeuvre": "turning",
+               "settings": {"speed_m_s": 1.179, "duration_s": 200},
+               "axes": {"/rudders/0/area_m2": [0.045, 0.0539, 0.065], "rudder_deg": [-35, 35]})"));
+  const Result first = dissel("sweep s.json --out o --json --quiet");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(json_of(first)["computed"], 6);
+  const std::string table = read_text(dir_ / "o" / "sweep.csv");
+  const fs::path cases = dir_ / "o" / "cases";
+  const std::string kept0 = read_text(cases / "00000.json");
+  const auto time0 = fs::last_write_time(cases / "00000.json");
+  fs::remove(cases / "00001.json");
+  const std::string two = read_text(cases / "00002.json");
+  write_text(cases / "00002.json", two.substr(0, two.size() / 2));  // a write cut short
+  Json three = Json::parse(read_text(cases / "00003.json"));
+  three["sweep_key"] = "0123456789abcdef";  // another program's or sweep's
+  three["result"]["advance_lpp"] = 99.0;
+  write_text(cases / "00003.json", three.dump());
+  const Result second = dissel("sweep s.json --out o --json --quiet");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(json_of(second)["computed"], 3);
+  EXPECT_EQ(json_of(second)["reused"], 3);
+  EXPECT_EQ(read_text(cases / "00000.json"), kept0);
+  EXPECT_EQ(fs::last_write_time(cases / "00000.json"), time0);
+  EXPECT_EQ(read_text(dir_ / "o" / "sweep.csv"), table);
+  EXPECT_EQ(entries(cases).size(), 6u) << "no temporary file left";
+  // The ship file changed (the same name): every case is redone, and the table follows.
+  ship["mass"]["mass_kg"] = 3400.0;
+  write_text(dir_ / "ship.json", ship.dump(2));
+  const Result third = dissel("sweep s.json --out o --json --quiet");
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  EXPECT_EQ(json_of(third)["computed"], 6);
+  EXPECT_NE(read_text(dir_ / "o" / "sweep.csv"), table);
+}
+
+// A case that fails (here the ship capsizes: a GM of 0.1 mm in a 35 deg turn) is recorded
+// with its error and does not stop the others; the exit code says that one failed.
+TEST_F(CliTest, SweepRecordsAFailedCaseAndRunsTheOthers) {
+  write_text(dir_ / "s.json", kvlcc2_sweep(project_path("data/ships/kvlcc2-l7.json"), R"("manoeuvre": "turning",
+               "settings": {"speed_m_s": 1.179, "rudder_deg": 35, "duration_s": 200},
+               "axes": {"/forces/hydrostatics/gm_transverse_m": [0.0001, 0.125]}, "outputs": ["advance_lpp", "steady_heel_deg"])"));
+  const Result r = dissel("sweep s.json --out o --json --quiet");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("1 of 2 cases failed"), std::string::npos) << r.err;
+  const auto rows = sweep_rows(dir_ / "o" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("status"), "failed");
+  EXPECT_NE(rows[0].at("message").find("capsized"), std::string::npos) << rows[0].at("message");
+  EXPECT_EQ(rows[0].at("advance_lpp"), "");
+  EXPECT_EQ(rows[1].at("status"), "ok");
+  EXPECT_GT(std::stod(rows[1].at("advance_lpp")), 2.0);
+  const Json summary = Json::parse(read_text(dir_ / "o" / "sweep.json"));
+  EXPECT_EQ(summary["cases_failed"], 1);
+  EXPECT_EQ(summary["cases"][0]["status"], "failed");
+}
+
+// Bad sweep files stop before anything runs: exit 2, the file and the place named, no folder.
+TEST_F(CliTest, SweepBadInputNamesTheFileAndThePlaceAndWritesNothing) {
+  const std::string ship = project_path("data/ships/kvlcc2-l7.json");
+  const std::string turn = R"("manoeuvre": "turning", "settings": {"speed_m_s": 1.179}, )";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {turn + R"("axes": {"speed": [1.0], "rudder_deg": [35]})", "/axes/speed: expected an axis named"},
+      {turn + R"("axes": {"rudder_deg": []})", "/axes/rudder_deg: expected a non-empty array"},
+      {turn + R"("axes": {"rudder_deg": [35, 40]})", "/axes/rudder_deg/1"},
+      {turn + R"("axes": {"rudder_deg": [35], "speed_m_s": [1.0]})", "each setting either in \"settings\" or in \"axes\""},
+      {turn + R"("axes": {"rudder_deg": [35], "speed_kn": [10]})", "the approach speed once"},
+      {turn + R"("axes": {"rudder_deg": [35], "check_deg": [10]})", "check_deg only for a zigzag"},
+      {turn + R"("axes": {"rudder_deg": [35]}, "outputs": ["advance"])", "/outputs/0: expected a key of the turning result"},
+      {turn + R"("axes": {"rudder_deg": [35], "/rudders/3/area_m2": [0.05]})", "expected a pointer to a value of"},
+      {turn + R"("axes": {"rudder_deg": [35], "/forces/hydrostatics/gm_transverse_m": [0.1, -0.05]})",
+       "(/forces/hydrostatics/gm_transverse_m = -0.05): /forces/hydrostatics/gm_transverse_m: expected a positive"},
+      {R"("manoeuvre": "zigzag", "settings": {"speed_m_s": 1.179}, "axes": {"rudder_deg": [10]})", "check_deg in settings or axes"},
+      {turn + R"("axes": {"rudder_deg": [35],})", "line "},
+  };
+  for (const auto& [body, message] : bad) {
+    SCOPED_TRACE(body);
+    write_text(dir_ / "s.json", kvlcc2_sweep(ship, body));
+    const Result r = dissel("sweep s.json --out o");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("s.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
+  const Result no_out = dissel("sweep s.json");
+  EXPECT_EQ(no_out.exit_code, 2);
+  EXPECT_NE(no_out.err.find("--out"), std::string::npos) << no_out.err;
+}
+
+#ifdef DISSEL_MPIEXEC
+// On two MPI ranks the cases are shared out and the tables are those of one process, byte
+// for byte.
+TEST_F(CliTest, SweepOnTwoMpiRanksEqualsOneProcess) {
+  write_text(dir_ / "s.json", kvlcc2_sweep(project_path("data/ships/kvlcc2-l7.json"), R"("manoeuvre": "turning",
+               "settings": {"duration_s": 200},
+               "axes": {"speed_m_s": [0.9, 1.0, 1.1, 1.179], "/rudders/0/area_m2": [0.045, 0.0539, 0.065],
+                        "rudder_deg": [-35, 35]})"));
+  const Result one = dissel("sweep s.json --out one --threads 1 --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  // As root (CI), Open MPI's launcher asks for these two variables.
+  const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + quoted(DISSEL_MPIEXEC) +
+                          " --oversubscribe -np 2";
+  const Result two = dissel("sweep s.json --out two --json", mpi);
+  ASSERT_EQ(two.exit_code, 0) << two.out << two.err;
+  const Json j = json_of(two);
+  EXPECT_EQ(j["processes"], 2);
+  EXPECT_EQ(j["computed"], 24);
+  EXPECT_EQ(read_text(dir_ / "two" / "sweep.csv"), read_text(dir_ / "one" / "sweep.csv"));
+  for (int i = 0; i < 24; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%05d.json", i);
+    EXPECT_EQ(read_text(dir_ / "two" / "cases" / name), read_text(dir_ / "one" / "cases" / name)) << name;
+  }
+  // How the cases were shared (not asserted: a loaded machine may start one rank late).
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = two.err.find(what); at != std::string::npos; at = two.err.find(what, at + 1)) ++n;
+    return n;
+  };
+  std::cerr << "cases run by rank 0: " << count("[rank 0]: case") << ", by rank 1: " << count("[rank 1]: case") << "\n";
+  EXPECT_EQ(count("[rank 0]: case") + count("[rank 1]: case"), 24u) << two.err;
+}
+#endif
 
 }  // namespace dissel::test

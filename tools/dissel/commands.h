@@ -35,6 +35,7 @@ void register_invert_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Ac
 void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 void register_report_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 void register_plot_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
+void register_sweep_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Action>>& actions);
 
 // The command line as typed (shell-quoted), for the report's reproducibility section.

@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   dissel::cli::register_invert_commands(app, actions);
   dissel::cli::register_report_commands(app, actions);
   dissel::cli::register_plot_commands(app, actions);
+  dissel::cli::register_sweep_commands(app, actions);
   require_finite_numbers(app);
   try {
     app.parse(argc, argv);
