@@ -55,10 +55,11 @@ cmake --build build-sanitize -j"$jobs"
 # that of the hull, captive and inverse tests that do run here. Also left out: the tests
 # named *Flow5514* (symmetry, energy and step convergence of the full 5514 hull, 600 s runs
 # and whole-versus-half solves: their point is the full mesh). And the two repeated-trial
-# statistics (InverseCoverage: 50 inversions; Twin.Kvlcc2*: 60 fits): their point is the
+# statistics (InverseCoverage: 50 inversions; Twin.Kvlcc2*: 60 fits;
+# TimeSeries.SegmentIntervalsCover*: 24 fits of time series in segments): their point is the
 # count of draws, and the code they run is that of the single inversions and fits here. And
 # the KVLCC2 potential-flow hull's self-propulsion (its full mesh's precompute, the 5514's code).
-slow_under_asan='Flow5514|Kvlcc2Flow\.|CampaignFiles\.|inverse_roundtrip_5514_test\.|InverseCoverage\.|Twin\.Kvlcc2'
+slow_under_asan='Flow5514|Kvlcc2Flow\.|CampaignFiles\.|inverse_roundtrip_5514_test\.|InverseCoverage\.|Twin\.Kvlcc2|TimeSeries\.SegmentIntervalsCover'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$slow_under_asan"
 

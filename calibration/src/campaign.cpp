@@ -1133,8 +1133,9 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
                                   format_number(ls.yaw_time_constant_s) + " s, the default") +
               "), each from the state of local quadratic fits over +-" + format_number(half_window) +
               " s of the measured track, its start position, heading and velocities fitted (" + std::to_string(plan.nuisance) +
-              " nuisance parameters). Its constants' intervals are too narrow: on a twin their 95 % intervals "
-              "held the truth in 48-76 % of 50 trials (docs/calibration.md, \"Segments\")";
+              " nuisance parameters). The errors of one segment's samples are taken as correlated: the "
+              "constants' covariance is the cluster-robust sandwich over the segments (on a twin its 95 % intervals "
+              "held the truth in 91-94 % of 100 trials; docs/calibration.md, \"Segments\")";
   return plan;
 }
 
@@ -1441,6 +1442,7 @@ Problem make_problem(const Campaign& c) {
   // The series' segments, each from the state measured at its start (docs/calibration.md,
   // "Segments"), planned once on the model as declared.
   auto plans = std::make_shared<std::vector<SeriesPlan>>(c.cases.size());
+  int next_cluster = 0;
   for (std::size_t i = 0; i < c.cases.size(); ++i) {
     const CaseSpec& cs = c.cases[i];
     if (cs.type != CaseSpec::Type::kTimeSeries) continue;
@@ -1449,6 +1451,13 @@ Problem make_problem(const Campaign& c) {
       if (seg.aligned) freeze_sensitivities(cs, seg, *base);
     p.notes.push_back((*plans)[i].note);
     p.nuisance_parameters += (*plans)[i].nuisance;
+    // The samples of one segment share its errors (the rudder's noise and the model's error
+    // carry along the run): one cluster each, for the cluster-robust covariance of fit().
+    if ((*plans)[i].segments.size() >= 2)
+      for (const SeriesSegment& seg : (*plans)[i].segments) {
+        for (std::size_t k = seg.first; k < seg.last; ++k) p.measurements[offsets[i] + k].cluster = next_cluster;
+        ++next_cluster;
+      }
   }
   p.predict = [&c, base, offsets, n, plans](const std::vector<double>& theta) {
     Prediction pr;
@@ -1592,6 +1601,7 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
                      {"chi2_fit", number_or_null(r.objective_fit)},
                      {"reduced_chi2", number_or_null(r.reduced_chi2)}, {"interval_basis", r.interval_basis},
                      {"interval_quantile", number_or_null(r.interval_quantile)}, {"confidence", 0.95}};
+  if (r.interval_basis == "clustered") j["statistics"]["clusters"] = r.clusters;
   // Identifiability, with the reason captive data cannot fix a blocking constant (spec §4).
   nlohmann::json id;
   id["condition_number"] = number_or_null(r.identifiability.condition_number);

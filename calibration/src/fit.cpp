@@ -829,6 +829,35 @@ FitResult fit(const Problem& problem, const FitOptions& options, const std::stri
   std::vector<bool> free_direction;
   const Eigen::MatrixXd inv = normal_pseudo_inverse(r.jacobian, free_direction);
   r.covariance = scale * inv;
+  // Correlated errors within clusters (time-series segments): the cluster-robust sandwich.
+  if (std::any_of(problem.measurements.begin(), problem.measurements.end(),
+                  [](const Measurement& x) { return x.cluster >= 0; })) {
+    std::map<int, Eigen::VectorXd> score;  // g_c = J_c^T r_c
+    int singles = 0;
+    Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double res = ev.residual(i, r.fit_prediction.values[i] + r.fit_offset[i]);
+      const Eigen::VectorXd g = r.jacobian.row(Eigen::Index(i)).transpose() * res;
+      const int c = problem.measurements[i].cluster;
+      if (c < 0) {
+        meat += g * g.transpose();
+        ++singles;
+      } else {
+        auto [it, fresh] = score.try_emplace(c, Eigen::VectorXd::Zero(Eigen::Index(m)));
+        it->second += g;
+      }
+    }
+    for (const auto& [c, g] : score) meat += g * g.transpose();
+    const int clusters = int(score.size()) + singles;
+    const int fitted = int(m) - unfitted + problem.nuisance_parameters;
+    if (clusters >= 2 && int(n) > fitted) {
+      const double factor = double(clusters) / (clusters - 1) * double(n - 1) / double(int(n) - fitted);
+      r.covariance = factor * inv * meat * inv;
+      r.interval_basis = "clustered";
+      r.clusters = clusters;
+      r.interval_quantile = student_t_975(clusters - 1);
+    }
+  }
   for (std::size_t j = 0; j < m; ++j) {
     ConstantResult& cr = j < p ? r.constants[j] : r.offsets[j - p];
     cr.identifiable = !free_direction[j];

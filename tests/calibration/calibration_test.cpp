@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <cmath>
+#include <cstdlib>
 #include <algorithm>
 #include <array>
 #include <iomanip>
@@ -1054,33 +1055,64 @@ TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {
 
 // The coverage of the segments' 95 % intervals in repeated trials (docs/calibration.md,
 // "Segments"): the twin without model error (so the truth is a point the model can reach),
-// 50 noise draws, each fitted with the default segments; counts the intervals of f_alpha and
-// N'r that hold the truth. A measurement, run by hand (about 2 min):
-//   build/bin/calibration_test --gtest_also_run_disabled_tests --gtest_filter='*SegmentIntervalCoverage*'
-TEST(TimeSeries, DISABLED_SegmentIntervalCoverage) {
-  const double truth[2] = {3.2, -0.030};
+// `draws` noise draws from seed `first_seed`, each fitted with the default segments; counts
+// the intervals of f_alpha and N'r that hold the truth.
+struct Coverage {
   int hits[2] = {0, 0}, draws = 0;
-  double se_sum[2] = {0, 0}, s1[2] = {0, 0}, s2[2] = {0, 0};
-  for (std::uint64_t d = 0; d < 50; ++d) {
-    const SeriesTwin t = make_series_twin(1000 + d, false);
-    const Campaign c = parse_campaign_text(series_twin_campaign(t, ""), "series-twin.json", {});
-    const FitResult r = fit(make_problem(c), c.fit, "series-twin.json");
+  double mean[2] = {0, 0}, scatter[2] = {0, 0}, mean_se[2] = {0, 0};
+  std::string basis;
+};
+Coverage segment_interval_coverage(std::uint64_t first_seed, int draws) {
+  const double truth[2] = {3.2, -0.030};
+  Coverage c;
+  double s1[2] = {0, 0}, s2[2] = {0, 0};
+  for (int d = 0; d < draws; ++d) {
+    const SeriesTwin t = make_series_twin(first_seed + std::uint64_t(d), false);
+    const Campaign campaign = parse_campaign_text(series_twin_campaign(t, ""), "series-twin.json", {});
+    const FitResult r = fit(make_problem(campaign), campaign.fit, "series-twin.json");
     if (r.status != "converged") continue;
-    ++draws;
+    ++c.draws;
+    c.basis = r.interval_basis;
     for (int k = 0; k < 2; ++k) {
       const ConstantResult& x = r.constants[std::size_t(k)];
-      if (x.interval_low && x.interval_high) hits[k] += *x.interval_low <= truth[k] && truth[k] <= *x.interval_high;
-      se_sum[k] += x.standard_error.value_or(0.0);
+      if (x.interval_low && x.interval_high) c.hits[k] += *x.interval_low <= truth[k] && truth[k] <= *x.interval_high;
+      c.mean_se[k] += x.standard_error.value_or(0.0);
       s1[k] += x.value;
       s2[k] += x.value * x.value;
     }
   }
   for (int k = 0; k < 2; ++k) {
-    const double mean = s1[k] / draws, sd = std::sqrt(std::max(0.0, s2[k] / draws - mean * mean));
-    std::cout << (k ? "N'r" : "f_alpha") << ": " << hits[k] << " of " << draws << " intervals hold the truth; mean "
-              << mean << " (truth " << truth[k] << "), scatter " << sd << ", mean standard error " << se_sum[k] / draws
-              << "\n";
+    c.mean[k] = s1[k] / c.draws;
+    c.scatter[k] = std::sqrt(std::max(0.0, s2[k] / c.draws - c.mean[k] * c.mean[k]));
+    c.mean_se[k] /= c.draws;
+    std::cout << (k ? "N'r" : "f_alpha") << ": " << c.hits[k] << " of " << c.draws << " intervals hold the truth (basis "
+              << c.basis << "); mean " << c.mean[k] << " (truth " << truth[k] << "), scatter " << c.scatter[k]
+              << ", mean standard error " << c.mean_se[k] << "\n";
   }
+  return c;
+}
+
+// 24 draws (seeds 1000-1023), fixed: at least 20 of the 24 intervals of each constant hold
+// the truth (95 % would expect 22.8). The intervals of one shooting's covariance, before the
+// segments' errors were taken as correlated, held it in 48 % (N'r) and 76 % (f_alpha) of 50
+// draws and would fail here; and the standard error is the scatter's within a third.
+TEST(TimeSeries, SegmentIntervalsCoverTheTruthInRepeatedTrials) {
+  const Coverage c = segment_interval_coverage(1000, 24);
+  ASSERT_GE(c.draws, 22);
+  EXPECT_EQ(c.basis, "clustered");
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GE(c.hits[k], c.draws - 4) << k;
+    EXPECT_NEAR(c.mean_se[k] / c.scatter[k], 1.0, 0.35) << k;
+  }
+}
+
+// The same with more draws, a measurement run by hand (about 1 min for 50 draws):
+//   DISSEL_COVERAGE_SEED=2000 DISSEL_COVERAGE_DRAWS=50 build/bin/calibration_test \
+//     --gtest_also_run_disabled_tests --gtest_filter='*SegmentIntervalCoverageTable*'
+TEST(TimeSeries, DISABLED_SegmentIntervalCoverageTable) {
+  const char* seed = std::getenv("DISSEL_COVERAGE_SEED");
+  const char* draws = std::getenv("DISSEL_COVERAGE_DRAWS");
+  segment_interval_coverage(seed ? std::stoull(seed) : 1000, draws ? std::stoi(draws) : 50);
 }
 
 // The table of docs/calibration.md ("Segments"): the same twin fitted with segments of 10 to

@@ -42,6 +42,11 @@ struct Measurement {
   double uncertainty = 1.0;  // one standard deviation, in the quantity's unit, > 0
   double weight = 1.0;       // multiplies the normalised residual, > 0
   int group = 0;             // index into Problem::groups: what leave-one-out leaves out
+  // Measurements of one cluster (>= 0) may have correlated errors (the samples of one
+  // time-series segment: the rudder's measurement noise and the model's error carry along
+  // the run); clusters are independent of each other, and -1 is a cluster of its own. When
+  // any measurement has a cluster, the covariance is the cluster-robust sandwich (fit()).
+  int cluster = -1;
 };
 
 // The predictions of every measurement at one set of constants. A failed prediction (a run
@@ -190,8 +195,14 @@ struct FitResult {
   double objective_start = 0, objective_start_offsets = 0, objective_fit = 0;
   int measurements = 0, degrees_of_freedom = 0;  // dof = n - constants - offsets
   double reduced_chi2 = 0;
-  std::string interval_basis;  // "stated" or "residual"
+  // "stated", "residual", or "clustered": where measurements have clusters, the covariance
+  // is the cluster-robust sandwich B^-1 (sum_c g_c g_c^T) B^-1 (B = J^T J, g_c = J_c^T r_c
+  // over cluster c's normalised residuals), with the small-sample factor
+  // G / (G - 1) (n - 1) / (n - k) (G clusters, k parameters fitted, nuisance ones included),
+  // and the quantile Student's t with G - 1 degrees of freedom.
+  std::string interval_basis;
   double interval_quantile = 0;  // z or t multiplying the standard errors
+  int clusters = 0;  // G, for the "clustered" basis; 0 otherwise
   // Of the normalised residuals at the optimum, n x (p + q): the p constants, then the q
   // offsets (their columns are w_i a_ik / sigma_i, exact).
   Eigen::MatrixXd jacobian;
