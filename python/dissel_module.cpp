@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -26,6 +27,11 @@
 #include "dissel/manoeuvres/manoeuvres.h"
 #include "dissel/manoeuvres/measures.h"
 #include "dissel/manoeuvres/results_json.h"
+#include "dissel/inverse/inverse.h"
+#include "dissel/inverse/results_json.h"
+#include "dissel/inverse/track.h"
+#include "dissel/calibration/campaign.h"
+#include "dissel/calibration/fit.h"
 
 namespace py = pybind11;
 
@@ -133,6 +139,48 @@ py::dict run_manoeuvre(const Ship& ship, RunOf&& run_of, ResultOf&& result_of) {
   py::dict out = to_python(result);
   out["timeseries"] = time_series(run);
   return out;
+}
+
+// A path as a string (str or os.PathLike); InputError naming `what` for anything else.
+std::string path_of(const py::object& source, const std::string& what, const std::string& expected) {
+  try {
+    return py::module_::import("os").attr("fspath")(source).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw InputError(kSource, what, expected, py::str(py::type::of(source).attr("__name__")).cast<std::string>());
+  }
+}
+
+// A track from a CSV path, or from a dict of columns (array-likes): time_s, x_m, y_m and
+// optionally heading_deg, speed_m_s, as the CSV's columns (inverse/track.h).
+Track track_of(const py::object& source) {
+  if (!py::isinstance<py::dict>(source))
+    return read_track_csv(path_of(source, "track", "a track CSV's path (str or os.PathLike) or a dict of columns"));
+  const py::dict d = source.cast<py::dict>();
+  std::map<std::string, std::vector<double>> columns;
+  for (const auto& [key, value] : d) {
+    const std::string k = py::str(key).cast<std::string>();
+    if (k != "time_s" && k != "x_m" && k != "y_m" && k != "heading_deg" && k != "speed_m_s")
+      throw InputError(kSource, "track[\"" + k + "\"]", "one of the columns time_s, x_m, y_m, heading_deg, speed_m_s",
+                       "the unknown key \"" + k + "\"");
+    try {
+      columns[k] = value.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+      throw InputError(kSource, "track[\"" + k + "\"]", "a sequence of numbers",
+                       py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+    }
+  }
+  for (const char* k : {"time_s", "x_m", "y_m"})
+    if (!columns.count(k)) throw InputError(kSource, std::string("track[\"") + k + "\"]", "the required column", "no such key");
+  return make_track(columns["time_s"], columns["x_m"], columns["y_m"], columns["heading_deg"], columns["speed_m_s"],
+                    "track dict");
+}
+
+template <typename Get>
+py::array_t<double> array_of(std::size_t n, Get&& get) {
+  py::array_t<double> a(static_cast<py::ssize_t>(n));
+  auto m = a.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < n; ++i) m(static_cast<py::ssize_t>(i)) = get(i);
+  return a;
 }
 
 }  // namespace
@@ -361,4 +409,130 @@ PYBIND11_MODULE(dissel, m) {
       py::arg("output_interval_s") = 0.5, py::arg("tolerance") = py::none(),
       "Zigzag rudder_deg/heading_deg (positive: first turn to starboard): the dict of `dissel zigzag "
       "--json` (first and second overshoot, time to the second execute, warnings) and 'timeseries'.");
+
+  // The inverse (docs/inverse.md): the summary of `dissel invert --json` without its files'
+  // keys, with the rudder history, the re-simulated track and the residuals as numpy arrays.
+  m.def(
+      "invert",
+      [](const Ship& ship, const py::object& track_source, std::optional<double> speed_m_s, std::optional<double> speed_kn,
+         std::optional<double> propeller_rps, std::optional<double> noise_m, const std::string& method,
+         std::optional<double> knot_spacing_s, std::optional<double> segment_s, std::optional<double> time_step_s,
+         std::optional<double> smoothing_weight, const std::string& smoothing_rule, const std::string& rudder_prior,
+         std::optional<double> initial_rudder_deg, bool unsteady_start, double heading_noise_deg, double speed_noise_m_s,
+         int threads, double function_tolerance, double stall_chi2) {
+        const Track track = track_of(track_source);
+        InverseOptions io;
+        io.approach_speed_m_s = approach_speed_m_s(speed_m_s, speed_kn);
+        if (method != "least-squares" && method != "quasi-steady")
+          throw InputError(kSource, "method", "\"least-squares\" or \"quasi-steady\"", "\"" + method + "\"");
+        io.method = method == "quasi-steady" ? InverseOptions::Method::kQuasiSteady : InverseOptions::Method::kLeastSquares;
+        if (smoothing_rule != "evidence" && smoothing_rule != "discrepancy")
+          throw InputError(kSource, "smoothing_rule", "\"evidence\" or \"discrepancy\"", "\"" + smoothing_rule + "\"");
+        io.smoothing_rule = smoothing_rule == "discrepancy" ? InverseOptions::SmoothingRule::kDiscrepancy
+                                                            : InverseOptions::SmoothingRule::kEvidence;
+        try {
+          io.rudder_prior = rudder_prior_from_name(rudder_prior);
+        } catch (const std::invalid_argument&) {
+          throw InputError(kSource, "rudder_prior", "\"smooth\" or \"held\"", "\"" + rudder_prior + "\"");
+        }
+        if (propeller_rps) io.propeller_rps = positive(*propeller_rps, "propeller_rps", "a positive, finite rate [1/s]");
+        if (noise_m) io.noise_m = positive(*noise_m, "noise_m", "a positive noise [m]");
+        if (knot_spacing_s) io.knot_spacing_s = positive(*knot_spacing_s, "knot_spacing_s", "a positive spacing [s]");
+        if (segment_s) io.segment_s = positive(*segment_s, "segment_s", "a positive length [s]");
+        if (time_step_s) io.time_step_s = positive(*time_step_s, "time_step_s", "a positive step [s]");
+        if (smoothing_weight) io.smoothing_weight = positive(*smoothing_weight, "smoothing_weight", "a positive weight [1/rad]");
+        io.steady_start = !unsteady_start;
+        if (initial_rudder_deg) io.initial_rudder_rad = *initial_rudder_deg * kDegree;
+        io.heading_noise_rad = heading_noise_deg * kDegree;
+        io.speed_noise_m_s = speed_noise_m_s;
+        io.num_threads = threads;
+        io.function_tolerance = function_tolerance;
+        io.stall_chi2 = stall_chi2;
+        InverseArgumentNames names;
+        names.source = kSource, names.speed_kn = "speed_kn", names.speed_m_s = "speed_m_s", names.threads = "threads";
+        names.function_tolerance = "function_tolerance", names.stall_chi2 = "stall_chi2";
+        names.heading_noise = "heading_noise_deg", names.speed_noise = "speed_noise_m_s";
+        names.initial_rudder = "initial_rudder_deg";
+        check_inverse_options(io, ship, names);
+        InverseResult r;
+        nlohmann::json summary;
+        {
+          py::gil_scoped_release release;
+          const SimulationModel model = build_simulation_model(ship);
+          r = invert_track(model, model.parameters, track, io);
+          summary = inverse_result_json(ship, io, r);
+        }
+        py::dict out = to_python(summary);
+        const std::size_t k = r.knot_time_s.size(), n = track.size();
+        py::dict rudder;
+        rudder["time_s"] = array_of(k, [&](std::size_t i) { return r.knot_time_s[i]; });
+        rudder["rudder_deg"] = array_of(k, [&](std::size_t i) { return r.rudder_rad[i] / kDegree; });
+        rudder["rudder_lo_deg"] = array_of(k, [&](std::size_t i) { return r.rudder_lo_rad[i] / kDegree; });
+        rudder["rudder_hi_deg"] = array_of(k, [&](std::size_t i) { return r.rudder_hi_rad[i] / kDegree; });
+        rudder["sigma_deg"] = array_of(k, [&](std::size_t i) { return i < r.rudder_sigma_rad.size() ? r.rudder_sigma_rad[i] / kDegree : 0.0; });
+        rudder["bias_deg"] = array_of(k, [&](std::size_t i) { return i < r.rudder_bias_rad.size() ? r.rudder_bias_rad[i] / kDegree : 0.0; });
+        out["rudder"] = rudder;
+        py::dict sim;
+        sim["time_s"] = array_of(n, [&](std::size_t i) { return track.time_s[i]; });
+        sim["x_m"] = array_of(n, [&](std::size_t i) { return r.sim_x_m[i]; });
+        sim["y_m"] = array_of(n, [&](std::size_t i) { return r.sim_y_m[i]; });
+        sim["heading_deg"] = array_of(n, [&](std::size_t i) { return r.sim_heading_rad[i] / kDegree; });
+        sim["u_m_s"] = array_of(n, [&](std::size_t i) { return r.sim_u_m_s[i]; });
+        sim["v_m_s"] = array_of(n, [&](std::size_t i) { return r.sim_v_m_s[i]; });
+        sim["r_deg_s"] = array_of(n, [&](std::size_t i) { return r.sim_r_rad_s[i] / kDegree; });
+        sim["roll_deg"] = array_of(n, [&](std::size_t i) { return r.sim_roll_rad[i] / kDegree; });
+        sim["rudder_deg"] = array_of(n, [&](std::size_t i) { return r.sim_rudder_rad[i] / kDegree; });
+        sim["residual_x_m"] = array_of(n, [&](std::size_t i) { return r.residual_x_m[i]; });
+        sim["residual_y_m"] = array_of(n, [&](std::size_t i) { return r.residual_y_m[i]; });
+        sim["outlier"] = array_of(n, [&](std::size_t i) { return r.outlier[i] ? 1.0 : 0.0; });
+        out["track"] = sim;
+        return out;
+      },
+      py::arg("ship"), py::kw_only(), py::arg("track"), py::arg("speed_m_s") = py::none(), py::arg("speed_kn") = py::none(),
+      py::arg("propeller_rps") = py::none(), py::arg("noise_m") = py::none(), py::arg("method") = "least-squares",
+      py::arg("knot_spacing_s") = py::none(), py::arg("segment_s") = py::none(), py::arg("time_step_s") = py::none(),
+      py::arg("smoothing_weight") = py::none(), py::arg("smoothing_rule") = "evidence", py::arg("rudder_prior") = "smooth",
+      py::arg("initial_rudder_deg") = py::none(), py::arg("unsteady_start") = false, py::arg("heading_noise_deg") = 1.0,
+      py::arg("speed_noise_m_s") = 0.05, py::arg("threads") = 0, py::arg("function_tolerance") = 1e-8,
+      py::arg("stall_chi2") = 1.0,
+      "The rudder history that makes the ship follow a track (a CSV path, or a dict of columns time_s, x_m, y_m and "
+      "optionally heading_deg, speed_m_s): the dict of `dissel invert --json` without its files' keys, plus "
+      "'rudder' (the knots with the 95 % band) and 'track' (the re-simulated track and its residuals), numpy arrays.");
+
+  // The calibration (docs/calibration.md): the summary.json of `dissel calibrate`, plus the
+  // calibrated ship where the fit may be used.
+  m.def(
+      "calibrate",
+      [](const py::object& source, const std::optional<std::string>& base_dir, std::optional<int> threads) {
+        calibration::Campaign c;
+        if (py::isinstance<py::dict>(source)) {
+          const std::string text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
+          c = calibration::parse_campaign_text(
+              text, "campaign dict", base_dir ? std::filesystem::path(*base_dir) : std::filesystem::current_path());
+        } else {
+          c = calibration::load_campaign(
+              path_of(source, "calibrate(campaign)", "a campaign file's path (str or os.PathLike) or a dict"));
+        }
+        if (threads) {
+          if (*threads < 0) throw InputError(kSource, "threads", "0 (every core) or a positive count", std::to_string(*threads));
+          c.threads = *threads;
+        }
+        nlohmann::json summary;
+        std::optional<Ship> calibrated;
+        {
+          py::gil_scoped_release release;
+          const calibration::Problem problem = calibration::make_problem(c);
+          const calibration::FitResult r = calibration::fit(problem, c.fit, c.source);
+          summary = calibration::summary_json(c, problem, r);
+          if (calibration::constants_usable(r.status, c.fit.accept_budget_exhausted))
+            calibrated = calibration::calibrated_ship(c, r, "dissel.calibrate " + c.source, "the summary of dissel.calibrate");
+        }
+        py::dict out = to_python(summary);
+        out["calibrated_ship"] = calibrated ? py::cast(*calibrated) : py::none();
+        return out;
+      },
+      py::arg("campaign"), py::kw_only(), py::arg("base_dir") = py::none(), py::arg("threads") = py::none(),
+      "Fits the constants a calibration campaign names (a file's path, or a dict in the same schema, its paths "
+      "relative to base_dir) to its data sets: the dict of `dissel calibrate`'s summary.json, plus "
+      "'calibrated_ship' (a dissel.Ship, or None where the fit did not converge).");
 }

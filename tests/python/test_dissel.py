@@ -267,3 +267,87 @@ def test_the_examples_of_docs_python_md_run():
             exec(compile(code, "docs/python.md", "exec"), {})
     finally:
         os.chdir(cwd)
+
+
+def kvlcc2_step_track():
+    """The KVLCC2 under a 10 deg step at 6-10 s, its track every 1 s for 60 s (no noise)."""
+    ship = dissel.load_ship(KVLCC2)
+    run = dissel.simulate(ship, rudder_time_s=[0.0, 6.0, 10.0, 60.0], rudder_deg=[0.0, 0.0, 10.0, 10.0],
+                          speed_m_s=1.1725, output_interval_s=1.0)
+    ts = run["timeseries"]
+    return ship, {"time_s": ts["time_s"], "x_m": ts["x_m"], "y_m": ts["y_m"]}
+
+
+def test_invert_is_the_programs_result_to_the_last_digit(tmp_path):
+    ship, track = kvlcc2_step_track()
+    py = dissel.invert(ship, track=track, speed_m_s=1.1725, noise_m=0.01, threads=1)
+    csv = tmp_path / "track.csv"
+    csv.write_text("time_s,x_m,y_m\n" + "".join(f"{t!r},{x!r},{y!r}\n" for t, x, y in
+                                                zip(track["time_s"], track["x_m"], track["y_m"])))
+    out = tmp_path / "inv"
+    cli = json.loads(subprocess.run([CLI, "invert", str(KVLCC2), "--track", str(csv), "--speed-m-s", "1.1725",
+                                     "--noise-m", "0.01", "--threads", "1", "--out", str(out), "--json"],
+                                    capture_output=True, text=True, check=True).stdout)
+    files = ("ship_file", "track_file", "files")
+    # The posterior sigma comes from a dense factorisation whose last bits follow the memory
+    # layout of the process (measured: 2.9002142239976534, ...78066 and ...7793 deg in three
+    # processes); it is compared to 1e-12, everything else to the last digit.
+    sigma = "max_rudder_sigma_deg"
+    assert py[sigma] == pytest.approx(cli[sigma], rel=1e-12)
+    assert {k: v for k, v in py.items() if k not in ("rudder", "track", sigma)} == \
+        {k: v for k, v in cli.items() if k not in files + (sigma,)}
+    # The arrays are rudder.csv's columns (written to 9 significant digits).
+    rows = np.loadtxt(out / "rudder.csv", delimiter=",", comments="#", skiprows=2)
+    np.testing.assert_allclose(py["rudder"]["time_s"], rows[:, 0], rtol=1e-8)
+    np.testing.assert_allclose(py["rudder"]["rudder_deg"], rows[:, 1], rtol=1e-8, atol=1e-9)
+    # The round trip: the step's 10 deg is found once it is held (the smooth prior spreads the
+    # step itself over the knots about it).
+    t, a = py["rudder"]["time_s"], py["rudder"]["rudder_deg"]
+    assert np.all(np.abs(a[t >= 20] - 10.0) < 0.5), a
+    assert py["status"] == "ok" and py["track"]["x_m"].shape == track["x_m"].shape
+
+
+def test_bad_invert_arguments_raise_value_error_naming_them():
+    ship, track = kvlcc2_step_track()
+    with pytest.raises(ValueError, match=r'track\["heading"\]'):
+        dissel.invert(ship, track=dict(track, heading=track["x_m"]), speed_m_s=1.1725)
+    with pytest.raises(ValueError, match=r"fix 3, column time_s"):
+        t = track["time_s"].copy()
+        t[3] = t[2]
+        dissel.invert(ship, track=dict(track, time_s=t), speed_m_s=1.1725)
+    with pytest.raises(ValueError, match="stall_chi2"):
+        dissel.invert(ship, track=track, speed_m_s=1.1725, stall_chi2=-1.0)
+    with pytest.raises(ValueError, match="rudder_prior"):
+        dissel.invert(ship, track=track, speed_m_s=1.1725, rudder_prior="smoothest")
+    with pytest.raises(ValueError, match="initial_rudder_deg"):
+        dissel.invert(ship, track=track, speed_m_s=1.1725, initial_rudder_deg=40.0)
+
+
+CAMPAIGN = SOURCE / "calibration" / "kvlcc2.json"
+SHARED_TURNING = SOURCE.parent / "shared" / "data" / "kvlcc2" / "free_running_turning.csv"
+
+
+@pytest.mark.skipif(not SHARED_TURNING.exists(), reason="../shared/data is absent")
+def test_calibrate_is_the_programs_summary(tmp_path):
+    py = dissel.calibrate(CAMPAIGN)
+    subprocess.run([CLI, "calibrate", str(CAMPAIGN), "--out", str(tmp_path), "--no-checkpoint"],
+                   capture_output=True, text=True, check=True)
+    cli = json.loads((tmp_path / "summary.json").read_text())
+    timing = ("wall_time_s",)
+
+    def comparable(d):
+        return {k: (comparable(v) if isinstance(v, dict) else v) for k, v in d.items() if k not in timing}
+    assert comparable({k: v for k, v in py.items() if k != "calibrated_ship"}) == comparable(cli)
+    # The calibrated ship is the file the program writes, and it turns as the summary says.
+    ship = py["calibrated_ship"]
+    written = dissel.load_ship(tmp_path / "ship-calibrated.json")
+    assert ship.to_dict()["forces"] == written.to_dict()["forces"]
+    turn = dissel.turning(ship, rudder_deg=-35, speed_m_s=1.1725, duration_s=120, integrator="rk4")
+    assert turn["advance_lpp"] == pytest.approx(3.11, abs=0.15)
+
+
+def test_a_bad_campaign_dict_raises_value_error_naming_the_field():
+    campaign = json.loads(CAMPAIGN.read_text())
+    campaign["constants"][0]["lower"] = "one"
+    with pytest.raises(ValueError, match=r"/constants/0/lower"):
+        dissel.calibrate(campaign, base_dir=str(CAMPAIGN.parent))

@@ -16,11 +16,6 @@ struct KelvinFlow;
 
 namespace dissel::cli {
 
-// What the inverse's rudder band is, said wherever it is shown (invert, report).
-inline constexpr const char* kInverseBandDescription =
-    "95 %: +-1.96 sqrt(sigma^2 + bias^2), the posterior sigma from the noise and the estimated smoothing bias; "
-    "excludes model error";
-
 // A subcommand's work, run after parsing succeeds. Returns the process exit code.
 using Action = std::function<int()>;
 

@@ -18,6 +18,7 @@
 #include "commands.h"
 #include "dissel/core/error.h"
 #include "dissel/inverse/inverse.h"
+#include "dissel/inverse/results_json.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/ship_file.h"
 #include "manoeuvre_common.h"
@@ -85,84 +86,20 @@ std::string residuals_csv(const Track& t, const InverseResult& r) {
   return out.str();
 }
 
-double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
-
-Json summary_json(const InvertOptions& o, const Ship& ship, const InverseResult& r) {
-  Json limits = Json::array();
-  for (const auto& l : r.active_limits) {
-    Json j = {{"kind", l.kind}, {"start_s", l.start_s}, {"end_s", l.end_s}};
-    if (l.kind == "max_angle") j["rudder_deg"] = l.value / kDeg;
-    else j["rate_deg_s"] = l.value / kDeg;
-    limits.push_back(j);
-  }
-  double max_sigma = 0;
-  for (double s : r.rudder_sigma_rad) max_sigma = std::max(max_sigma, s);
-  return Json{{"ship", ship.name},
-              {"ship_file", o.ship_path},
-              {"track_file", o.track_path},
-              {"method", r.method},
-              {"status", r.status},
-              {"warnings", r.warnings},
-              {"rms_track_error_m", finite_or_zero(r.rms_track_error_m)},
-              {"rms_track_error_all_fixes_m", finite_or_zero(r.rms_all_fixes_m)},
-              {"max_track_error_m", finite_or_zero(r.max_track_error_m)},
-              {"rms_single_shooting_m",
-               std::isfinite(r.rms_single_shooting_m) ? Json(r.rms_single_shooting_m) : Json(nullptr)},
-              {"outliers", r.outliers},
-              {"noise_m", r.noise_m},
-              {"noise_estimated", r.noise_estimated},
-              {"iterations", r.iterations},
-              {"solves", r.solves},
-              {"termination", r.termination},
-              {"converged", r.stopping == "closed_form" ? Json(nullptr) : Json(r.converged)},
-              {"stopping", r.stopping},
-              {"band", kInverseBandDescription},
-              {"active_limits", limits},
-              {"smoothing_weight_1_rad", r.smoothing_weight},
-              {"smoothing_choice", r.smoothing_choice},
-              {"rudder_prior", o.rudder_prior},
-              {"steady_start", !o.unsteady_start},
-              {"initial_rudder_deg", o.initial_rudder_deg ? Json(*o.initial_rudder_deg) : Json(nullptr)},
-              {"knot_spacing_s", r.knot_spacing_s},
-              {"knots", r.knot_time_s.size()},
-              {"segment_s", r.segment_s},
-              {"segments", r.segments},
-              {"time_step_s", r.time_step_s},
-              {"yaw_time_constant_s", r.yaw_time_constant_s},
-              {"max_continuity_defect_m", r.max_continuity_defect_m},
-              {"propeller_rps", r.propeller_rps},
-              {"propeller_rps_solved", r.propeller_rps_solved},
-              {"covariance_computed", r.covariance_ok},
-              {"well_determined", r.well_determined},
-              {"max_rudder_sigma_deg", max_sigma / kDeg},
-              {"files",
-               {{"rudder_csv", o.out_dir + "/rudder.csv"},
+Json summary_json(const InvertOptions& o, const Ship& ship, const InverseOptions& io, const InverseResult& r) {
+  Json j = inverse_result_json(ship, io, r);
+  j["ship_file"] = o.ship_path;
+  j["track_file"] = o.track_path;
+  j["files"] = {{"rudder_csv", o.out_dir + "/rudder.csv"},
                 {"track_csv", o.out_dir + "/track.csv"},
-                {"residuals_csv", o.out_dir + "/residuals.csv"}}}};
+                {"residuals_csv", o.out_dir + "/residuals.csv"}};
+  return j;
 }
 
 int run(const InvertOptions& o) {
-  if (o.speed_kn.has_value() == o.speed_m_s.has_value())
-    throw InputError("command line", "--speed-kn", "one of --speed-kn or --speed-m-s", "neither or both");
-  const double speed = o.speed_m_s ? *o.speed_m_s : *o.speed_kn * kKnot;
-  if (!(speed > 0.0 && std::isfinite(speed)))
-    throw InputError("command line", o.speed_m_s ? "--speed-m-s" : "--speed-kn", "a positive speed",
-                     csv_number(speed));
-  if (!(o.threads >= 0))
-    throw InputError("command line", "--threads", "0 (all cores) or a positive count", std::to_string(o.threads));
-  if (!(o.function_tolerance > 0 && o.function_tolerance < 1))
-    throw InputError("command line", "--function-tolerance", "a relative tolerance in (0, 1)",
-                     csv_number(o.function_tolerance));
-  if (!(o.stall_chi2 >= 0 && std::isfinite(o.stall_chi2)))
-    throw InputError("command line", "--stall-chi2", "a chi-square gain >= 0 (0 turns the rule off)",
-                     csv_number(o.stall_chi2));
-  if (!(o.heading_noise_deg > 0))
-    throw InputError("command line", "--heading-noise-deg", "a positive noise", csv_number(o.heading_noise_deg));
-  if (!(o.speed_noise_m_s > 0))
-    throw InputError("command line", "--speed-noise-m-s", "a positive noise", csv_number(o.speed_noise_m_s));
+  const double speed = inverse_approach_speed(o.speed_kn, o.speed_m_s);
   const Track track = read_track_csv(o.track_path);
   const Ship ship = load_ship(o.ship_path);
-  const SimulationModel model = build_simulation_model(ship);
   InverseOptions io;
   io.method = o.method == "quasi-steady" ? InverseOptions::Method::kQuasiSteady : InverseOptions::Method::kLeastSquares;
   io.approach_speed_m_s = speed;
@@ -176,21 +113,20 @@ int run(const InvertOptions& o) {
                                                         : InverseOptions::SmoothingRule::kEvidence;
   io.rudder_prior = rudder_prior_from_name(o.rudder_prior);
   io.steady_start = !o.unsteady_start;
-  if (o.initial_rudder_deg) {
-    check_rudder_order(ship, *o.initial_rudder_deg, "command line", "--initial-rudder-deg");
-    io.initial_rudder_rad = *o.initial_rudder_deg * kDeg;
-  }
+  if (o.initial_rudder_deg) io.initial_rudder_rad = *o.initial_rudder_deg * kDeg;
   io.heading_noise_rad = o.heading_noise_deg * kDeg;
   io.speed_noise_m_s = o.speed_noise_m_s;
   io.num_threads = o.threads;
   io.function_tolerance = o.function_tolerance;
   io.stall_chi2 = o.stall_chi2;
+  check_inverse_options(io, ship);
+  const SimulationModel model = build_simulation_model(ship);
   const InverseResult r = invert_track(model, model.parameters, track, io);
 
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) throw InputError(o.out_dir, "", "a folder that can be created", ec.message());
-  const Json summary = summary_json(o, ship, r);
+  const Json summary = summary_json(o, ship, io, r);
   write_file_atomic(o.out_dir + "/rudder.csv", rudder_csv(r));
   write_file_atomic(o.out_dir + "/track.csv", track_csv(track, r));
   write_file_atomic(o.out_dir + "/residuals.csv", residuals_csv(track, r));

@@ -32,6 +32,7 @@
 #include "dissel/core/interpolation.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/inverse/inverse.h"
+#include "dissel/inverse/results_json.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/json_reader.h"

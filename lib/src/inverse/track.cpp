@@ -19,7 +19,28 @@ std::string where(const Track& t, std::size_t i, const char* column) {
   return line + ", column " + column;
 }
 
+// Appends a heading [deg] to `heading_rad`, unwrapped: the heading is continuous, a file
+// may wrap it into (-180, 180].
+void push_unwrapped(std::vector<double>& heading_rad, double heading_deg) {
+  double h = heading_deg * kPi / 180.0;
+  if (!heading_rad.empty()) h += 2 * kPi * std::round((heading_rad.back() - h) / (2 * kPi));
+  heading_rad.push_back(h);
+}
+
 }  // namespace
+
+Track make_track(std::vector<double> time_s, std::vector<double> x_m, std::vector<double> y_m,
+                 const std::vector<double>& heading_deg, std::vector<double> speed_m_s, const std::string& source) {
+  Track t;
+  t.source = source;
+  t.time_s = std::move(time_s);
+  t.x_m = std::move(x_m);
+  t.y_m = std::move(y_m);
+  for (double h : heading_deg) push_unwrapped(t.heading_rad, h);
+  t.speed_m_s = std::move(speed_m_s);
+  check_track(t);
+  return t;
+}
 
 void check_track(const Track& t) {
   const std::size_t n = t.time_s.size();
@@ -55,15 +76,7 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
     t.time_s.push_back(table.number(i, ct));
     t.x_m.push_back(table.number(i, cx));
     t.y_m.push_back(table.number(i, cy));
-    if (ch >= 0) {
-      double h = table.number(i, ch) * kPi / 180.0;
-      // Unwrap: the heading is continuous, a file may wrap it into (-180, 180].
-      if (!t.heading_rad.empty()) {
-        const double prev = t.heading_rad.back();
-        h += 2 * kPi * std::round((prev - h) / (2 * kPi));
-      }
-      t.heading_rad.push_back(h);
-    }
+    if (ch >= 0) push_unwrapped(t.heading_rad, table.number(i, ch));
     if (cs >= 0) t.speed_m_s.push_back(table.number(i, cs));
     t.line.push_back(table.rows[i].line);
   }

@@ -35,6 +35,12 @@ Track parse_track_csv(const std::string& text, const std::string& source);
 // Checks a track built in code the same way as the reader does (InputError on failure).
 void check_track(const Track& track);
 
+// A track from columns, as the Python module takes it: the heading in degrees (unwrapped as
+// the reader does; empty: none), the speed over ground (empty: none). Checked as the reader
+// checks a file; a message names the fix ("fix 3, column x_m").
+Track make_track(std::vector<double> time_s, std::vector<double> x_m, std::vector<double> y_m,
+                 const std::vector<double>& heading_deg, std::vector<double> speed_m_s, const std::string& source);
+
 // The position noise (standard deviation per axis, m) estimated from the track itself: the
 // third differences of a smooth track at a steady rate are dominated by white noise, whose
 // third difference has variance 20 sigma^2; a median absolute deviation keeps outliers out.
