@@ -6,13 +6,14 @@
 # chromium: the report test opens the HTML report in headless Chromium (docs/report.md).
 # pybind11-dev, python3-dev, python3-numpy, python3-pytest: the Python module and its tests (docs/python.md).
 # libopenmpi-dev, openmpi-bin: dissel sweep on MPI ranks, and its test on two (docs/sweep.md).
+# python3-jsonschema: the test of the input files' JSON Schemas (docs/schema/README.md).
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libfftw3-dev libceres-dev libnlopt-cxx-dev nlohmann-json3-dev
           libgtest-dev libcli11-dev libbenchmark-dev libopenblas-dev
           clang libclang-rt-14-dev lld gnuplot-nox chromium poppler-utils
           pybind11-dev python3-dev python3-numpy python3-pytest
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin python3-jsonschema)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -211,8 +211,19 @@ void read_manoeuvre_setup(const JsonObject& o, ManoeuvreSetup& s, const JsonObje
     if (defaults) return defaults->optional(key);
     return std::nullopt;
   };
-  if (auto v = get("speed_m_s")) s.approach_speed_m_s = v->positive("a positive approach speed in m/s");
-  if (auto v = get("speed_kn")) s.approach_speed_m_s = v->positive("a positive approach speed in kn") * kCaptiveFileKnot;
+  // The speed is one setting in either unit: the run's own where it gives one, else the set's
+  // (a set's speed_kn must not override a run's speed_m_s); both units in one object are refused.
+  auto speed_of = [](const JsonObject& x) -> std::optional<double> {
+    const auto ms = x.optional("speed_m_s"), kn = x.optional("speed_kn");
+    if (ms && kn) kn->fail("one of speed_m_s and speed_kn, not both");
+    if (ms) return ms->positive("a positive approach speed in m/s");
+    if (kn) return kn->positive("a positive approach speed in kn") * kCaptiveFileKnot;
+    return std::nullopt;
+  };
+  if (auto v = speed_of(o)) s.approach_speed_m_s = *v;
+  else if (defaults) {
+    if (auto w = speed_of(*defaults)) s.approach_speed_m_s = *w;
+  }
   if (!(s.approach_speed_m_s > 0.0))
     throw InputError(o.value().source(), o.pointer(), "an approach speed (speed_m_s or speed_kn)", "none");
   if (auto v = get("propeller_rps")) s.propeller_rps = v->non_negative("a propeller rate >= 0 in 1/s");

@@ -622,6 +622,23 @@ void expect_input_error(const std::string& text, const std::string& fragment) {
   }
 }
 
+// A run's own speed wins over the set's, whichever units either is in (a set's speed_kn once
+// overrode a run's speed_m_s); both units in one object are refused.
+TEST(Campaign, ARunsOwnSpeedWinsOverTheSets) {
+  const std::string ks = R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 1.5}])";
+  const Campaign c = parse_campaign_text(
+      minimal_campaign(ks, R"([{"type": "turning", "speed_kn": 10, "runs": [
+        {"run": "own", "rudder_deg": -35, "speed_m_s": 1.2, "measured": {"advance_lpp": 3.1}, "uncertainty": {"advance_lpp": 0.05}},
+        {"run": "set", "rudder_deg": 35, "measured": {"advance_lpp": 3.1}, "uncertainty": {"advance_lpp": 0.05}}]}])"),
+      "speeds.json", {});
+  ASSERT_EQ(c.cases.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.cases[0].setup.approach_speed_m_s, 1.2);
+  EXPECT_DOUBLE_EQ(c.cases[1].setup.approach_speed_m_s, 10 * 1852.0 / 3600.0);
+  expect_input_error(minimal_campaign(ks, R"([{"type": "turning", "speed_kn": 10, "speed_m_s": 1, "runs": [
+        {"run": "a", "rudder_deg": 35, "measured": {"advance_lpp": 3.1}, "uncertainty": {"advance_lpp": 0.05}}]}])"),
+                     "/data/0/speed_kn: expected one of speed_m_s and speed_kn, not both");
+}
+
 TEST(BadInput, CampaignFaultsAreClearErrors) {
   expect_input_error(minimal_campaign(R"([{"name": "k_s", "lower": 1, "upper": 2, "start": 2.5}])", kTurn), "a start inside the bounds");
   expect_input_error(minimal_campaign(R"([{"name": "k_q", "lower": 1, "upper": 2, "start": 1.5}])", kTurn), "the unknown constant \"k_q\"");
