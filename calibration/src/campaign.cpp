@@ -510,6 +510,25 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
   cs.track.v_m_s = column("v_m_s", 1.0);
   cs.track.r_rad_s = column("yaw_rate_deg_s", kDeg);
   cs.track.roll_rad = column("roll_deg", kDeg);
+  // The measured propeller rate, where the file has it: the data set's setting is then refused
+  // (one rate, not two), and a whole series runs at its mean (segments at theirs, below).
+  if (t.has_column("propeller_rps")) {
+    if (auto v = d.optional("propeller_rps"))
+      v->fail("the propeller rate once: in the data set or in the column propeller_rps of " + file + ", not both");
+    const int col = t.column("propeller_rps");
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const auto v = t.optional_number(i, col);
+      if (v && !(*v >= 0.0))
+        throw InputError(file, "line " + std::to_string(t.rows[i].line) + ", column propeller_rps",
+                         "a propeller rate >= 0 in 1/s", format_number(*v));
+      cs.track.propeller_rps.push_back(v ? *v : kNan);
+      if (v) sum += *v, ++count;
+    }
+    if (count == 0) throw InputError(file, "column propeller_rps", "at least one measured propeller rate", "only empty cells");
+    cs.setup.propeller_rps = sum / count;
+  }
   if (auto v = d.optional("segment_s")) {
     if (v->json().is_string()) {
       (void)v->choice({"whole"});
@@ -1042,6 +1061,22 @@ std::pair<double, double> fit_column(const std::vector<double>& time, const std:
   return {value, f(1) + f(2) * dt};
 }
 
+// The mean and the swing (max - min) of the finite values of column[first, last); NaN when
+// there are none.
+std::pair<double, double> mean_and_swing(const std::vector<double>& column, std::size_t first, std::size_t last) {
+  double sum = 0.0, lo = kNan, hi = kNan;
+  int count = 0;
+  for (std::size_t i = first; i < last && i < column.size(); ++i) {
+    const double v = column[i];
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++count;
+    lo = count == 1 ? v : std::min(lo, v);
+    hi = count == 1 ? v : std::max(hi, v);
+  }
+  return count ? std::make_pair(sum / count, hi - lo) : std::make_pair(kNan, kNan);
+}
+
 SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
   SeriesPlan plan;
   const std::vector<double>& time = cs.history_time_s;
@@ -1061,6 +1096,11 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
                 (cs.one_shooting ? std::string("segment_s \"whole\"")
                                  : std::string("the file has no measured track x_m, y_m, heading_deg to start segments from")) +
                 ")";
+    if (!cs.track.propeller_rps.empty()) {
+      const auto [mean, swing] = mean_and_swing(cs.track.propeller_rps, 0, cs.track.propeller_rps.size());
+      plan.note += "; the propeller rate held at the series' mean of the column propeller_rps, " + format_number(mean) +
+                   " 1/s (its swing " + format_number(mean > 0 ? 100.0 * swing / mean : 0.0) + " % of it)";
+    }
     return plan;
   }
   const double speed = cs.setup.approach_speed_m_s;
@@ -1077,6 +1117,7 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
   // state is fitted (fit_start_velocities).
   const double half_window = std::max(3.0 * dt_median, std::min(ls.fast_time_constant_s, 0.25 * length));
   const int n = int(time.size());
+  double rps_swing = 0.0;  // the largest swing (max - min) of the propeller rate within a segment, of its mean
   int a = 0;
   while (a < n - 1) {
     int b = a + 1;
@@ -1088,6 +1129,11 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
     seg.start_s = t0;
     seg.setup = cs.setup;
     seg.setup.duration_s = t1 - t0;
+    if (!cs.track.propeller_rps.empty()) {
+      const auto [mean, swing] = mean_and_swing(cs.track.propeller_rps, std::size_t(a), std::size_t(b) + 1);
+      if (std::isfinite(mean)) seg.setup.propeller_rps = mean;
+      if (std::isfinite(mean) && mean > 0.0) rps_swing = std::max(rps_swing, swing / mean);
+    }
     auto fit = [&](const std::vector<double>& column, const char* name, bool angle, int degree = 2) {
       const auto f = fit_column(time, column, t0, half_window, angle, degree);
       if (!std::isfinite(f.first) || !std::isfinite(f.second))
@@ -1144,7 +1190,12 @@ SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {
                                   format_number(ls.yaw_time_constant_s) + " s, the default") +
               "), each from the state of local quadratic fits over +-" + format_number(half_window) +
               " s of the measured track, its start position, heading and velocities fitted (" + std::to_string(plan.nuisance) +
-              " nuisance parameters). The errors of one segment's samples are taken as correlated: the "
+              " nuisance parameters)" +
+              (cs.track.propeller_rps.empty()
+                   ? std::string()
+                   : "; the propeller rate held at each segment's mean of the column propeller_rps (the largest swing "
+                     "within a segment " + format_number(100.0 * rps_swing) + " % of its mean)") +
+              ". The errors of one segment's samples are taken as correlated: the "
               "constants' covariance is the cluster-robust sandwich over the segments (on a twin its 95 % intervals "
               "held the truth in 91-94 % of 100 trials; docs/calibration.md, \"Segments\")";
   return plan;

@@ -20,6 +20,7 @@
 
 #include <Eigen/Dense>
 
+#include "dissel/core/interpolation.h"
 #include "dissel/calibration/campaign.h"
 #include "dissel/calibration/fit.h"
 #include "dissel/core/error.h"
@@ -1031,6 +1032,92 @@ SeriesFit fit_series_twin(const SeriesTwin& t, const std::string& segment) {
   out.note = p.notes.empty() ? "" : p.notes.front();
   out.reduced_chi2 = r.reduced_chi2;
   return out;
+}
+
+// A propeller rate that changes during the run, given as the column propeller_rps: a KVLCC2 L7
+// (f_alpha 3.2) at 13.5 1/s for 150 s, then at 10.5 1/s (the self-propulsion rate of the
+// approach is 11.85), under a measured rudder history of +-20 deg every 25 s, with noise.
+// The truth's second half starts from the first half's final state (heave and pitch from
+// rest: small for this ship's linear hydrostatics). Fitted: f_alpha alone, on heading, x, y
+// and yaw rate, with the column (each segment at its mean rate) and without it (the data
+// set's self-propulsion rate throughout).
+TEST(TimeSeries, APropellerRateColumnDrivesEachSegment) {
+  nlohmann::json truth_json = nlohmann::json::parse(std::ifstream(test::project_path("data/ships/kvlcc2-l7.json")));
+  truth_json["forces"]["rudder"]["mmg"]["f_alpha"] = 3.2;
+  const Ship truth = parse_ship_text(truth_json.dump(), "truth.json", test::project_path("data/ships"));
+  const SimulationModel model = build_simulation_model(truth);
+  std::vector<double> times, rudder;
+  for (int k = 0; k <= 12; ++k) {
+    const double t = 25.0 * k, a = k == 0 ? 0.0 : (k % 2 ? 20.0 : -20.0);
+    if (k > 0) times.push_back(t - 23.0), rudder.push_back(rudder.back());  // held, then 2 s to the next
+    times.push_back(t + (k == 0 ? 0.0 : 2.0));
+    rudder.push_back(a);
+  }
+  auto piece = [&](double from, double to) {  // the history over [from, to], from 0
+    std::vector<double> t, a;
+    for (double s = from; s <= to + 1e-9; s += 0.5) {
+      t.push_back(s - from);
+      a.push_back(interpolate_held(times, rudder, s) * kDeg);
+    }
+    return std::make_pair(t, a);
+  };
+  ManoeuvreSetup setup;
+  setup.approach_speed_m_s = 1.1725;
+  setup.integrator.time_step_s = 0.05;
+  setup.output_interval_s = 0.5;
+  setup.rudder_angle_prescribed = true;
+  setup.duration_s = 150;
+  setup.propeller_rps = 13.5;
+  const auto [t1, a1] = piece(0, 150);
+  const ManoeuvreRun first = run_rudder_history(model, model.parameters, setup, t1, a1);
+  ASSERT_TRUE(first.result.completed) << first.result.message;
+  const auto& end = first.result.records.back().state;
+  setup.propeller_rps = 10.5;
+  setup.initial_u_m_s = end(kU), setup.initial_v_m_s = end(kV), setup.initial_r_rad_s = end(kR);
+  setup.initial_heading_rad = end(kYaw), setup.initial_roll_rad = end(kRoll), setup.initial_roll_rate_rad_s = end(kP);
+  const auto [t2, a2] = piece(150, 300);
+  const ManoeuvreRun second = run_rudder_history(model, model.parameters, setup, t2, a2);
+  ASSERT_TRUE(second.result.completed) << second.result.message;
+  Normal noise(7);
+  std::ostringstream with, without;
+  with << "time_s,rudder_deg,heading_deg,x_m,y_m,yaw_rate_deg_s,propeller_rps\n" << std::setprecision(10);
+  without << "time_s,rudder_deg,heading_deg,x_m,y_m,yaw_rate_deg_s\n" << std::setprecision(10);
+  for (int half = 0; half < 2; ++half) {
+    const ManoeuvreRun& run = half ? second : first;
+    for (std::size_t i = half ? 1 : 0; i < run.result.records.size(); ++i) {
+      const SimulationRecord& r = run.result.records[i];
+      std::ostringstream row;
+      row << std::setprecision(10) << r.time_s + 150.0 * half << "," << r.state(kRudder) / kDeg + 0.1 * noise() << ","
+          << r.state(kYaw) / kDeg + 0.1 * noise() << "," << r.state(kX) + (half ? end(kX) : 0.0) + 0.02 * noise() << ","
+          << r.state(kY) + (half ? end(kY) : 0.0) + 0.02 * noise() << "," << r.state(kR) / kDeg + 0.05 * noise();
+      with << row.str() << "," << (half ? 10.5 : 13.5) << "\n";
+      without << row.str() << "\n";
+    }
+  }
+  auto fitted = [&](const std::string& file) {
+    const std::string text = R"({"ship": ")" + test::project_path("data/ships/kvlcc2-l7.json") + R"(",
+      "constants": [{"name": "/forces/rudder/mmg/f_alpha", "lower": 1.5, "upper": 4.5}],
+      "data": [{"type": "time_series", "name": "steps", "file": ")" + file + R"(", "speed_m_s": 1.1725,
+                "time_step_s": 0.05, "output_interval_s": 0.5,
+                "channels": {"heading_deg": 0.1, "x_m": 0.02, "y_m": 0.02, "yaw_rate_deg_s": 0.05}}],
+      "optimizer": {"global": "none", "local": "LN_BOBYQA", "local_evaluations": 200, "threads": 0},
+      "statistics": {"cross_validation": "none"}})";
+    const Campaign c = parse_campaign_text(text, "rps.json", {});
+    const Problem p = make_problem(c);
+    const FitResult r = fit(p, c.fit, "rps.json");
+    EXPECT_EQ(r.status, "converged") << r.message;
+    std::cout << file << ": f_alpha " << r.constants[0].value << ", reduced chi2 " << r.reduced_chi2 << "\n  "
+              << p.notes.at(0) << "\n";
+    return std::make_tuple(r.constants[0].value, r.reduced_chi2, p.notes.at(0));
+  };
+  const auto [f_with, chi2_with, note_with] = fitted(write_temp("rps_with.csv", with.str()));
+  const auto [f_without, chi2_without, note_without] = fitted(write_temp("rps_without.csv", without.str()));
+  EXPECT_NEAR(f_with, 3.2, 0.05);
+  EXPECT_GT(std::abs(f_without - 3.2), 3 * std::abs(f_with - 3.2));
+  EXPECT_LT(chi2_with, 2.0);
+  EXPECT_GT(chi2_without, 2 * chi2_with);
+  EXPECT_NE(note_with.find("the propeller rate held at each segment's mean of the column propeller_rps"), std::string::npos);
+  EXPECT_EQ(note_without.find("propeller_rps"), std::string::npos);
 }
 
 TEST(TimeSeries, SegmentsBeatOneShootingOnACourseUnstableTwinWithModelError) {

@@ -75,6 +75,9 @@ struct CaseSpec {
   // yaw time constant where the file has x_m, y_m and heading_deg, else one shooting).
   struct Track {
     std::vector<double> x_m, y_m, heading_rad, u_m_s, v_m_s, r_rad_s, roll_rad;
+    // The measured propeller rate [1/s] (column propeller_rps): each segment runs at its mean
+    // over the segment's rows, a whole series at its mean over the series.
+    std::vector<double> propeller_rps;
   } track;
   std::optional<double> segment_s;
   bool one_shooting = false;
