@@ -3,6 +3,8 @@
 // (mpirun, srun). The ranks share one counter of the next case (an MPI window on rank 0,
 // MPI_Fetch_and_op), so a rank that finishes early takes the next case: cases differ in
 // cost. Each rank writes its cases' files; rank 0 gathers the table once all have finished.
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
@@ -183,7 +185,17 @@ void register_sweep_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Act
     options.threads = workers;
     if (ranks.active()) options.next = [&ranks]() { return ranks.next(); };
     const std::string prefix = ranks.size() > 1 ? "dissel sweep [rank " + std::to_string(ranks.rank()) + "]: " : "dissel sweep: ";
-    if (!*quiet) options.progress = [prefix](const std::string& line) { std::cerr << prefix << line << "\n"; };
+    // One write(2) per line: the ranks share the terminal or pipe, and a write of up to
+    // PIPE_BUF bytes to a pipe is not interleaved with another's (std::cerr writes each << apart).
+    if (!*quiet)
+      options.progress = [prefix](const std::string& line) {
+        const std::string text = prefix + line + "\n";
+        for (std::size_t done = 0; done < text.size();) {
+          const ssize_t n = ::write(STDERR_FILENO, text.data() + done, text.size() - done);
+          if (n <= 0) break;
+          done += std::size_t(n);
+        }
+      };
     SweepCounts counts;
     try {
       // Rank 0 makes the folders (and says why it cannot) before the others write into them.
