@@ -44,24 +44,30 @@ constexpr double kMaxDurationS = 86400.0;  // a day, as the program's --duration
 
 py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// A path as a string (str or os.PathLike); InputError naming `what` for anything else.
+std::string path_of(const py::object& source, const std::string& what, const std::string& expected) {
+  try {
+    return py::module_::import("os").attr("fspath")(source).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw InputError(kSource, what, expected, py::str(py::type::of(source).attr("__name__")).cast<std::string>());
+  }
+}
+
+// A dict (a ship or a campaign given in Python) as JSON text for the strict readers.
+std::string json_text(const py::object& dict) {
+  return py::module_::import("json").attr("dumps")(dict).cast<std::string>();
+}
+
 // A ship from a path (str or os.PathLike) or from a dict in the ship-file schema
 // (docs/ship-file.md); a dict's hull path is resolved against base_dir (default: the
 // current folder).
 Ship load(const py::object& source, const std::optional<std::string>& base_dir) {
   if (py::isinstance<py::dict>(source)) {
-    const std::string text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
+    const std::string text = json_text(source);
     const std::filesystem::path base = base_dir ? std::filesystem::path(*base_dir) : std::filesystem::current_path();
     return parse_ship_text(text, "ship dict", base);
   }
-  const py::object fspath = py::module_::import("os").attr("fspath");
-  py::object path;
-  try {
-    path = fspath(source);
-  } catch (const py::error_already_set&) {
-    throw InputError(kSource, "load_ship(source)", "a path (str or os.PathLike) or a dict in the ship-file schema",
-                     py::str(py::type::of(source).attr("__name__")).cast<std::string>());
-  }
-  return load_ship(path.cast<std::string>());
+  return load_ship(path_of(source, "load_ship(source)", "a path (str or os.PathLike) or a dict in the ship-file schema"));
 }
 
 double positive(double v, const char* name, const char* what) {
@@ -139,15 +145,6 @@ py::dict run_manoeuvre(const Ship& ship, RunOf&& run_of, ResultOf&& result_of) {
   py::dict out = to_python(result);
   out["timeseries"] = time_series(run);
   return out;
-}
-
-// A path as a string (str or os.PathLike); InputError naming `what` for anything else.
-std::string path_of(const py::object& source, const std::string& what, const std::string& expected) {
-  try {
-    return py::module_::import("os").attr("fspath")(source).cast<std::string>();
-  } catch (const py::error_already_set&) {
-    throw InputError(kSource, what, expected, py::str(py::type::of(source).attr("__name__")).cast<std::string>());
-  }
 }
 
 // A track from a CSV path, or from a dict of columns (array-likes): time_s, x_m, y_m and
@@ -506,7 +503,7 @@ PYBIND11_MODULE(dissel, m) {
       [](const py::object& source, const std::optional<std::string>& base_dir, std::optional<int> threads) {
         calibration::Campaign c;
         if (py::isinstance<py::dict>(source)) {
-          const std::string text = py::module_::import("json").attr("dumps")(source).cast<std::string>();
+          const std::string text = json_text(source);
           c = calibration::parse_campaign_text(
               text, "campaign dict", base_dir ? std::filesystem::path(*base_dir) : std::filesystem::current_path());
         } else {

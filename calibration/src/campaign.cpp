@@ -416,6 +416,22 @@ void read_free_running(const JsonObject& d, const DatasetContext& ctx, CaseSpec:
   }
 }
 
+// The mean and the swing (max - min) of the finite values of column[first, last); NaN when
+// there are none.
+std::pair<double, double> mean_and_swing(const std::vector<double>& column, std::size_t first, std::size_t last) {
+  double sum = 0.0, lo = kNan, hi = kNan;
+  int count = 0;
+  for (std::size_t i = first; i < last && i < column.size(); ++i) {
+    const double v = column[i];
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++count;
+    lo = count == 1 ? v : std::min(lo, v);
+    hi = count == 1 ? v : std::max(hi, v);
+  }
+  return count ? std::make_pair(sum / count, hi - lo) : std::make_pair(kNan, kNan);
+}
+
 void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std::filesystem::path& base, Campaign& c) {
   const std::string file = (base / d["file"].non_empty_string("the time-series CSV file")).lexically_normal().string();
   CaseSpec cs;
@@ -516,18 +532,16 @@ void read_time_series(const JsonObject& d, const DatasetContext& ctx, const std:
     if (auto v = d.optional("propeller_rps"))
       v->fail("the propeller rate once: in the data set or in the column propeller_rps of " + file + ", not both");
     const int col = t.column("propeller_rps");
-    double sum = 0.0;
-    int count = 0;
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
       const auto v = t.optional_number(i, col);
       if (v && !(*v >= 0.0))
         throw InputError(file, "line " + std::to_string(t.rows[i].line) + ", column propeller_rps",
                          "a propeller rate >= 0 in 1/s", format_number(*v));
       cs.track.propeller_rps.push_back(v ? *v : kNan);
-      if (v) sum += *v, ++count;
     }
-    if (count == 0) throw InputError(file, "column propeller_rps", "at least one measured propeller rate", "only empty cells");
-    cs.setup.propeller_rps = sum / count;
+    const double mean = mean_and_swing(cs.track.propeller_rps, 0, cs.track.propeller_rps.size()).first;
+    if (!std::isfinite(mean)) throw InputError(file, "column propeller_rps", "at least one measured propeller rate", "only empty cells");
+    cs.setup.propeller_rps = mean;
   }
   if (auto v = d.optional("segment_s")) {
     if (v->json().is_string()) {
@@ -1059,22 +1073,6 @@ std::pair<double, double> fit_column(const std::vector<double>& time, const std:
   double value = f(0) + f(1) * dt + 0.5 * f(2) * dt * dt;
   if (angle) value += raw[j] - v[j];
   return {value, f(1) + f(2) * dt};
-}
-
-// The mean and the swing (max - min) of the finite values of column[first, last); NaN when
-// there are none.
-std::pair<double, double> mean_and_swing(const std::vector<double>& column, std::size_t first, std::size_t last) {
-  double sum = 0.0, lo = kNan, hi = kNan;
-  int count = 0;
-  for (std::size_t i = first; i < last && i < column.size(); ++i) {
-    const double v = column[i];
-    if (!std::isfinite(v)) continue;
-    sum += v;
-    ++count;
-    lo = count == 1 ? v : std::min(lo, v);
-    hi = count == 1 ? v : std::max(hi, v);
-  }
-  return count ? std::make_pair(sum / count, hi - lo) : std::make_pair(kNan, kNan);
 }
 
 SeriesPlan plan_segments(const CaseSpec& cs, const SimulationModel& model) {

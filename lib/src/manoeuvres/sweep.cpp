@@ -61,8 +61,6 @@ double case_setting_value(const JsonValue& v, const std::string& name) {
   return v.number("a rudder angle in deg, positive turns to starboard");
 }
 
-std::string describe(const nlohmann::json& v) { return v.dump(); }
-
 // A value of the tables: numbers as JSON writes them (the shortest text that reads back
 // the same double), strings quoted where CSV needs it, null empty.
 std::string csv_field(const nlohmann::json& v) {
@@ -78,7 +76,7 @@ std::string csv_field(const nlohmann::json& v) {
 std::string case_label(const SweepPlan& plan, const SweepCase& c) {
   std::string s;
   for (std::size_t a = 0; a < plan.axes.size(); ++a)
-    s += (a ? ", " : "") + plan.axes[a].name + " " + describe(plan.axes[a].values[c.value_index[a]]);
+    s += (a ? ", " : "") + plan.axes[a].name + " " + plan.axes[a].values[c.value_index[a]].dump();
   return s;
 }
 
@@ -315,8 +313,9 @@ SweepPlan read_sweep(const std::string& path) {
     for (std::size_t k = 0; k < pointer_axes.size(); ++k) {
       const SweepAxis& axis = plan.axes[pointer_axes[k]];
       patched[nlohmann::json::json_pointer(axis.name)] = axis.values[index[k]];
-      assignments += (k ? ", " : "") + axis.name + " = " + describe(axis.values[index[k]]);
+      assignments += (k ? ", " : "") + axis.name + " = " + axis.values[index[k]].dump();
     }
+    ship_texts[v] = patched.dump();
     if (pointer_axes.empty()) {
       plan.ships.push_back(base);
     } else {
@@ -325,11 +324,10 @@ SweepPlan read_sweep(const std::string& path) {
       const bool same_hull = patched.value("hull", no_hull) == ship_doc.json().value("hull", no_hull);
       ShipParseOptions options;
       options.build_hull = !same_hull;
-      Ship ship = parse_ship_text(patched.dump(), label, ship_dir, options);
+      Ship ship = parse_ship_text(ship_texts[v], label, ship_dir, options);
       if (same_hull) ship.hull = base.hull;
       plan.ships.push_back(std::move(ship));
     }
-    ship_texts[v] = patched.dump();
     ship_hashes[v] = hull_file_hash(plan.ships.back(), hull_hashes);
   }
 
@@ -530,13 +528,11 @@ SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir
                                " after every case has run");
     const bool ok = (*stored)["status"] == "ok";
     if (!ok) ++counts.failed;
-    std::string message;
-    if (ok) {
-      for (const auto& w : stored->at("result").value("warnings", nlohmann::json::array()))
+    const nlohmann::json warnings = ok ? stored->at("result").value("warnings", nlohmann::json::array()) : nlohmann::json();
+    std::string message = ok ? std::string() : (*stored)["error"].get<std::string>();
+    if (ok)
+      for (const auto& w : warnings)
         message += (message.empty() ? "" : "; ") + (w.is_string() ? w.get<std::string>() : w.dump());
-    } else {
-      message = (*stored)["error"].get<std::string>();
-    }
     csv << c.index;
     for (std::size_t a = 0; a < plan.axes.size(); ++a) csv << "," << csv_field(plan.axes[a].values[c.value_index[a]]);
     OrderedJson outputs = OrderedJson::object();
@@ -548,8 +544,8 @@ SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir
     csv << "," << (ok ? "ok" : "failed") << "," << csv_field(message) << "\n";
     OrderedJson row = {{"case", c.index}, {"axes", case_axes_json(plan, c)}, {"status", ok ? "ok" : "failed"}};
     row["outputs"] = outputs;
-    row[ok ? "warnings" : "error"] = ok ? OrderedJson::parse(stored->at("result").value("warnings", nlohmann::json::array()).dump())
-                                        : OrderedJson(message);
+    if (ok) row["warnings"] = OrderedJson::parse(warnings.dump());
+    else row["error"] = message;
     row["file"] = fs::relative(sweep_case_path(out_dir, c.index), out_dir).string();
     rows.push_back(std::move(row));
   }
