@@ -117,6 +117,7 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(calibration)
+add_subdirectory(report)
 if(DISSEL_BUILD_CLI)
   add_subdirectory(tools)
 endif()
@@ -135,13 +136,14 @@ endif()
 # Install and export, so that a downstream project can find_package(dissel).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS dissel dissel_calibration dissel_warnings EXPORT disselTargets
+install(TARGETS dissel dissel_calibration dissel_report dissel_warnings EXPORT disselTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY lib/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY calibration/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY report/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT disselTargets NAMESPACE dissel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
 configure_package_config_file(cmake/disselConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/disselConfig.cmake

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -32,6 +33,7 @@
 #include "dissel/inverse/track.h"
 #include "dissel/calibration/campaign.h"
 #include "dissel/calibration/fit.h"
+#include "dissel/report/report.h"
 
 namespace py = pybind11;
 
@@ -532,4 +534,30 @@ PYBIND11_MODULE(dissel, m) {
       "Fits the constants a calibration campaign names (a file's path, or a dict in the same schema, its paths "
       "relative to base_dir) to its data sets: the dict of `dissel calibrate`'s summary.json, plus "
       "'calibrated_ship' (a dissel.Ship, or None where the fit did not converge).");
+
+  // The validation report (docs/report.md): the folder of `dissel report`, and its report.json.
+  m.def(
+      "report",
+      [](const py::object& campaign, const py::object& out_dir, bool pdf, bool progress) {
+        const std::string path = path_of(campaign, "report(campaign)", "a report campaign file's path (str or os.PathLike)");
+        report::RunOptions o;
+        o.out_dir = path_of(out_dir, "report(out_dir)", "a folder's path (str or os.PathLike)");
+        o.out_source = kSource;
+        o.out_field = "report(out_dir)";
+        o.pdf = pdf;
+        o.progress = progress ? &std::cerr : nullptr;
+        o.command_line = "python: dissel.report(" + py::repr(py::str(path)).cast<std::string>() + ", " +
+                         py::repr(py::str(o.out_dir)).cast<std::string>() + (pdf ? "" : ", pdf=False") + ")";
+        nlohmann::json j;
+        {
+          const report::ReportCampaign c = report::load_report_campaign(path);
+          py::gil_scoped_release release;
+          j = report::run_report(c, o).report;
+        }
+        return to_python(j);
+      },
+      py::arg("campaign"), py::arg("out_dir"), py::kw_only(), py::arg("pdf") = true, py::arg("progress") = false,
+      "Runs a report campaign (a file's path; docs/report.md) and writes its folder out_dir as `dissel report "
+      "CAMPAIGN --out OUT_DIR` does (report.html, report.json, plots/, timeseries/, and report.pdf where Chromium is "
+      "installed and pdf is true). Returns report.json as a dict. progress=True prints the steps on stderr.");
 }

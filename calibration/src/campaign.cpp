@@ -1,4 +1,5 @@
 #include "dissel/calibration/campaign.h"
+#include "dissel/core/units.h"
 
 #include <algorithm>
 #include <array>
@@ -30,7 +31,6 @@ namespace dissel::calibration {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
@@ -637,10 +637,19 @@ ConstantTarget parse_constant_name(const std::string& name, const nlohmann::json
 }
 
 Campaign load_campaign(const std::string& path) {
-  return parse_campaign_text(read_file(path), path, std::filesystem::path(path).parent_path());
+  return load_campaign(path, ShipPatches{});
+}
+
+Campaign load_campaign(const std::string& path, const ShipPatches& patches) {
+  return parse_campaign_text(read_file(path), path, std::filesystem::path(path).parent_path(), patches);
 }
 
 Campaign parse_campaign_text(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
+  return parse_campaign_text(text, source, base_dir, ShipPatches{});
+}
+
+Campaign parse_campaign_text(const std::string& text, const std::string& source, const std::filesystem::path& base_dir,
+                             const ShipPatches& patches) {
   const JsonDocument doc(text, source);
   const JsonObject top = doc.root().object({"name", "notes", "ship", "ship_overrides", "constants", "data", "optimizer", "statistics"});
   Campaign c;
@@ -668,7 +677,19 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
     }
     overrides_text = v->json().dump();
   }
-  c.ship = parse_ship_json(c, c.ship_json, true);
+  for (const auto& [key, value] : patches.values) {
+    const auto ptr = pointer_of(key, patches.source, key);
+    if (key.empty() || !c.ship_json.contains(ptr.parent_pointer()))
+      throw InputError(patches.source, key, "a pointer whose parent exists in the ship of " + source, quoted(key));
+    c.ship_json[ptr] = value;
+    overrides_text += "\n" + key + "=" + value.dump();
+  }
+  try {
+    c.ship = parse_ship_json(c, c.ship_json, true);
+  } catch (const InputError& e) {
+    if (patches.values.empty()) throw;
+    throw InputError(c.ship_path + " as " + patches.source + " sets it", e.location(), e.expected(), e.found());
+  }
   // Fail early on a ship the simulator cannot run.
   (void)build_simulation_model(c.ship);
 

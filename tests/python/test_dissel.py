@@ -351,3 +351,63 @@ def test_a_bad_campaign_dict_raises_value_error_naming_the_field():
     campaign["constants"][0]["lower"] = "one"
     with pytest.raises(ValueError, match=r"/constants/0/lower"):
         dissel.calibrate(campaign, base_dir=str(CAMPAIGN.parent))
+
+
+def report_campaign(folder):
+    """A short report campaign on the MMG KVLCC2 (fast): a turn, a zigzag and a synthetic inverse."""
+    campaign = {
+        "name": "python report test",
+        "ship": str(KVLCC2),
+        "settings": {"time_step_s": 0.1, "output_interval_s": 1.0},
+        "turning": [{"name": "port 35", "rudder_deg": -35, "speed_m_s": 1.1725, "duration_s": 60,
+                     "measured": {"advance_m": 21.8}}],
+        "zigzag": [{"name": "10/10", "rudder_deg": 10, "check_deg": 10, "speed_m_s": 1.1725, "duration_s": 40}],
+        "inverse": [{"name": "synthetic turn", "method": "quasi-steady", "speed_m_s": 1.1725,
+                     "synthetic": {"manoeuvre": "turning", "rudder_deg": 20, "duration_s": 20,
+                                   "fix_interval_s": 1.0, "noise_m": 0.01, "seed": 2}}],
+    }
+    path = folder / "campaign.json"
+    path.write_text(json.dumps(campaign, indent=1))
+    return path
+
+
+def test_report_is_the_programs_report(tmp_path):
+    campaign = report_campaign(tmp_path)
+    py = dissel.report(campaign, tmp_path / "py")
+    subprocess.run([CLI, "report", str(campaign), "--out", str(tmp_path / "cli")],
+                   capture_output=True, text=True, check=True)
+    cli = json.loads((tmp_path / "cli" / "report.json").read_text())
+    # The returned dict is the folder's report.json ...
+    assert py == json.loads((tmp_path / "py" / "report.json").read_text())
+    assert (tmp_path / "py" / "report.html").is_file()
+    assert sorted(p.name for p in (tmp_path / "py" / "plots").iterdir()) == \
+        sorted(p.name for p in (tmp_path / "cli" / "plots").iterdir())
+
+    # ... and the program's, but for the run times and the command line.
+    def comparable(d):
+        if isinstance(d, dict):
+            return {k: comparable(v) for k, v in d.items() if k not in ("seconds", "reproducibility")}
+        if isinstance(d, list):
+            return [comparable(v) for v in d]
+        return d
+    assert comparable(py) == comparable(cli)
+    assert py["reproducibility"]["command_line"].startswith("python: dissel.report(")
+    assert py["reproducibility"]["inputs"] == cli["reproducibility"]["inputs"]
+    # The turn is the MMG KVLCC2's: its advance within 0.15 L of the 3.11 L measured (SIMMAN
+    # 2008, as test_calibrate_...), and the campaign's 21.8 m compared with it.
+    turn = next(m for m in py["manoeuvres"] if m["id"] == "turning-port-35")
+    assert turn["status"] == "completed"
+    assert turn["measures"]["advance_lpp"] == pytest.approx(3.11, abs=0.15)
+    assert turn["comparison"]["advance_m"]["measured"] == 21.8
+
+
+def test_a_bad_report_campaign_raises_value_error_naming_the_key(tmp_path):
+    campaign = report_campaign(tmp_path)
+    j = json.loads(campaign.read_text())
+    j["zigzag"][0]["check_deg"] = "ten"
+    campaign.write_text(json.dumps(j))
+    with pytest.raises(ValueError, match=r"/zigzag/0/check_deg"):
+        dissel.report(campaign, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(ValueError, match=r"report\(out_dir\)"):
+        dissel.report(report_campaign(tmp_path), 3)

@@ -24,7 +24,7 @@
 #include "dissel/manoeuvres/captive_signs.h"
 #include "dissel/manoeuvres/derivatives.h"
 #include "dissel/manoeuvres/manoeuvres.h"
-#include "captive_common.h"
+#include "dissel/manoeuvres/captive_cases.h"
 #include "manoeuvre_common.h"
 
 namespace dissel::cli {

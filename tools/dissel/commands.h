@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "dissel/core/error.h"
+
 namespace dissel {
 struct SourceDistribution;
 struct KelvinFlow;
@@ -35,16 +37,15 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
 
 // The command line as typed (shell-quoted), for the report's reproducibility section.
 void set_command_line(int argc, char** argv);
+const std::string& command_line();
 
 // The Kelvin wave elevation of `sources` around a ship of length `length_m` (8 L x 6 L,
 // L / 64 spacing) as a legacy VTK image "elevation_m" (wave_cmd.cpp).
 void write_kelvin_elevation_vtk(const std::string& path, const SourceDistribution& sources,
                                 const KelvinFlow& flow, double length_m, bool binary);
 
-// A run that could not finish (it diverged): the message holds the time and the state.
-struct SimulationFailed : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// A run that could not finish (it diverged): dissel::SimulationFailed, exit code 4.
+using dissel::SimulationFailed;
 
 // "0:5:60" (start:step:stop, inclusive) or "0,10,30" → values in degrees.
 std::vector<double> parse_angle_list(const std::string& spec, const std::string& option_name);

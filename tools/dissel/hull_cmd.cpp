@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "dissel/core/error.h"
+#include "dissel/core/units.h"
 #include "dissel/dynamics/model.h"
 #include "dissel/forces/dissel_hull.h"
 #include "dissel/hydro/double_body.h"
@@ -32,8 +33,6 @@
 namespace dissel::cli {
 namespace {
 
-constexpr double kKnot = 1852.0 / 3600.0;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;

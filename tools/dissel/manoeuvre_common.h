@@ -8,14 +8,14 @@
 #include <string>
 
 #include "dissel/io/case_file.h"
+#include "dissel/core/units.h"
 
 #include "dissel/manoeuvres/manoeuvres.h"
 #include "dissel/manoeuvres/results_json.h"  // check_rudder_order
+#include "dissel/manoeuvres/timeseries_csv.h"
 
 namespace dissel::cli {
 
-inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
-inline constexpr double kKnot = 1852.0 / 3600.0;
 
 struct CommonOptions {
   std::string ship_path;
@@ -47,12 +47,6 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration);
 // The longest run a command takes, after the execute [s]: a day of simulated time. Longer
 // runs are not manoeuvres, and an unbounded duration would only exhaust memory.
 inline constexpr double kMaxDurationS = 86400.0;
-
-// A number for CSV output, 9 significant digits (enough to round-trip a float-accurate value).
-std::string csv_number(double v);
-
-// The time series as CSV text: the kinematics, then the forces in kN and kN m.
-std::string timeseries_csv(const SimulationModel& model, const SimulationResult& r);
 
 // Stops on an unfinished run (its message carries the time and state); writes nothing then.
 void require_completed(const ManoeuvreRun& run);

@@ -24,9 +24,11 @@
 #include "dissel/io/csv.h"
 #include "dissel/manoeuvres/measures.h"
 #include "manoeuvre_common.h"
-#include "report_plots.h"
+#include "dissel/report/plots.h"
 
 namespace dissel::cli {
+
+using namespace dissel::report;  // the report's plots
 namespace {
 
 namespace fs = std::filesystem;

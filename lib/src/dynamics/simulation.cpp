@@ -1,4 +1,5 @@
 #include "dissel/dynamics/simulation.h"
+#include "dissel/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@
 namespace dissel {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::string describe_state(double t, const StateVector<double>& x) {
   std::ostringstream s;

@@ -1,4 +1,5 @@
 #include "dissel/geometry/hydrostatics_results.h"
+#include "dissel/core/units.h"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +10,6 @@
 namespace dissel {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 nlohmann::json particulars(const Hydrostatics& h) {
   return {{"draft_m", h.condition.draft_m},

@@ -1,6 +1,7 @@
 // The inverse: least squares over the whole rudder history (multiple shooting) and the
 // quasi-steady shortcut [23], [24]. docs/inverse.md explains the choices.
 #include "dissel/inverse/inverse.h"
+#include "dissel/core/units.h"
 
 #include <ceres/ceres.h>
 
@@ -30,7 +31,6 @@ namespace dissel {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr int kNs = 12;  // fitted states kX..kR; kRudder is prescribed, not a state here
 using Jet = ceres::Jet<double, kNs + 1>;  // 12 states and the rudder angle
 // The right-hand side for it is compiled once, in the library (dynamics/rhs.h).

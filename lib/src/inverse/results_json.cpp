@@ -1,4 +1,5 @@
 #include "dissel/inverse/results_json.h"
+#include "dissel/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@ namespace dissel {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr double kKnot = 1852.0 / 3600.0;
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 

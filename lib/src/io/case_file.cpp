@@ -1,4 +1,5 @@
 #include "dissel/io/case_file.h"
+#include "dissel/core/units.h"
 
 #include <cmath>
 #include <filesystem>
@@ -15,8 +16,6 @@
 namespace dissel {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kKnot = 1852.0 / 3600.0;
 
 // A case file needs 3 levels of nesting; its messages list keys with commas alone
 // (docs/case-file.md quotes one).

@@ -1,4 +1,5 @@
 #include "dissel/manoeuvres/sweep.h"
+#include "dissel/core/units.h"
 
 #include <algorithm>
 #include <atomic>
@@ -33,7 +34,6 @@ namespace fs = std::filesystem;
 using OrderedJson = nlohmann::ordered_json;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr double kKnot = 1852.0 / 3600.0;
 // The longest run after the execute, as the program's manoeuvre commands take it: a day.
 constexpr double kMaxDurationS = 86400.0;
 

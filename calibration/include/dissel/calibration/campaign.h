@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dissel/calibration/fit.h"
@@ -125,6 +126,17 @@ struct Campaign {
 Campaign load_campaign(const std::string& path);
 Campaign parse_campaign_text(const std::string& text, const std::string& source,
                              const std::filesystem::path& base_dir);
+
+// Values set in the campaign's ship after its ship_overrides (a design sweep's variant:
+// docs/sweep.md): each a JSON pointer whose parent the ship file has, and its value. The
+// patched ship is then checked as any ship; `source` names the patches in messages.
+struct ShipPatches {
+  std::vector<std::pair<std::string, nlohmann::json>> values;
+  std::string source;
+};
+Campaign load_campaign(const std::string& path, const ShipPatches& patches);
+Campaign parse_campaign_text(const std::string& text, const std::string& source,
+                             const std::filesystem::path& base_dir, const ShipPatches& patches);
 
 // The calibration problem of the campaign: its cases run on `campaign.threads` threads;
 // its offsets are the campaign's data-set offsets, with their coefficients a_i.

@@ -25,4 +25,10 @@ class InputError : public std::runtime_error {
   std::string source_, location_, expected_, found_;
 };
 
+// A run that could not finish (it diverged): the message holds the time and the state. The
+// dissel program exits 4 on it, as on every result that cannot be computed.
+struct SimulationFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace dissel

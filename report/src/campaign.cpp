@@ -1,4 +1,4 @@
-#include "report_campaign.h"
+#include "dissel/report/campaign.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include "dissel/core/error.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/json_reader.h"
-#include "manoeuvre_common.h"
+#include "dissel/core/units.h"
 
-namespace dissel::cli {
+namespace dissel::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -258,4 +258,4 @@ ReportCampaign load_report_campaign(const std::string& path) {
   return c;
 }
 
-}  // namespace dissel::cli
+}  // namespace dissel::report

@@ -1,4 +1,4 @@
-#include "report_plots.h"
+#include "dissel/report/plots.h"
 
 #include <sys/wait.h>
 
@@ -17,7 +17,7 @@
 #include "dissel/core/interpolation.h"
 #include "dissel/io/atomic_file.h"
 
-namespace dissel::cli {
+namespace dissel::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -496,4 +496,4 @@ void plot_inverse(const std::string& title, const InversePlotData& d, const fs::
   run_gnuplot(s.str(), out);
 }
 
-}  // namespace dissel::cli
+}  // namespace dissel::report

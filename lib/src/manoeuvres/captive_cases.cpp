@@ -1,4 +1,4 @@
-#include "captive_common.h"
+#include "dissel/manoeuvres/captive_cases.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 
 #include "dissel/core/error.h"
 #include "dissel/io/captive_table.h"
-#include "manoeuvre_common.h"
+#include "dissel/core/units.h"
 
-namespace dissel::cli {
+namespace dissel {
 namespace {
 
 std::string number_text(double v) {
@@ -54,4 +54,4 @@ std::optional<double> captive_error_pct(const std::optional<double>& measured, d
   return (*measured - computed) / *measured * 100.0;
 }
 
-}  // namespace dissel::cli
+}  // namespace dissel

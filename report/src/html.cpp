@@ -1,4 +1,4 @@
-#include "report_html.h"
+#include "dissel/report/html.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include "dissel/io/json_reader.h"
 
-namespace dissel::cli {
+namespace dissel::report {
 namespace {
 
 using Json = nlohmann::json;
@@ -602,4 +602,4 @@ std::string render_report_html(const Json& report, const std::map<std::string, s
   return h.str();
 }
 
-}  // namespace dissel::cli
+}  // namespace dissel::report

@@ -12,7 +12,7 @@
 #include "dissel/core/ship.h"
 #include "dissel/io/captive_table.h"
 
-namespace dissel::cli {
+namespace dissel {
 
 // The four components the captive data give, in the order of the file's columns.
 struct CaptiveComponent {
@@ -52,4 +52,4 @@ std::vector<CaptiveCase> read_captive_cases(const std::string& path, double rudd
 // E% = (D - S) / D x 100 with D the measurement: undefined for a missing or zero measurement.
 std::optional<double> captive_error_pct(const std::optional<double>& measured, double computed);
 
-}  // namespace dissel::cli
+}  // namespace dissel

@@ -13,7 +13,7 @@
 #include "dissel/core/ship.h"
 #include "dissel/manoeuvres/measures.h"
 
-namespace dissel::cli {
+namespace dissel::report {
 
 // InputError-free check that gnuplot with the pngcairo terminal is available; throws
 // std::runtime_error saying how to install it otherwise.
@@ -93,4 +93,4 @@ struct InversePlotData {
 };
 void plot_inverse(const std::string& title, const InversePlotData& d, const std::filesystem::path& out);
 
-}  // namespace dissel::cli
+}  // namespace dissel::report

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace dissel::cli {
+namespace dissel::report {
 
 // A number as the page shows it: no exponent between 1e-4 and 1e15; integers as such;
 // |v| >= 1000 with no decimals; otherwise 4 significant digits; never "-0".
@@ -22,4 +22,4 @@ std::string base64(const std::string& bytes);
 // to its PNG bytes; each plot named in the report must be there.
 std::string render_report_html(const nlohmann::json& report, const std::map<std::string, std::string>& images);
 
-}  // namespace dissel::cli
+}  // namespace dissel::report

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace dissel::cli {
+namespace dissel::report {
 
 // The integration settings every free-running run uses (campaign key "settings").
 struct ReportSettings {
@@ -92,4 +92,4 @@ const std::vector<std::string>& zigzag_quantities();
 
 ReportCampaign load_report_campaign(const std::string& path);
 
-}  // namespace dissel::cli
+}  // namespace dissel::report
