@@ -41,7 +41,7 @@ endif()
 foreach(src ${DISSEL_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support dissel_warnings
+  target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel::report dissel_test_support dissel_warnings
                         GTest::gtest GTest::gtest_main)
   if(NOT name IN_LIST DISSEL_NUMERIC_TESTS)
     target_link_libraries(${name} PRIVATE dissel_driver_flags)
@@ -69,7 +69,7 @@ if(DISSEL_BUILD_BENCHMARKS)
   foreach(src ${DISSEL_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel_test_support benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE dissel::dissel dissel::calibration dissel::report dissel_test_support benchmark::benchmark)
   endforeach()
   # Not a Google Benchmark program: it prints the convergence tables of docs/convergence.md.
   add_executable(convergence_tables ${CMAKE_CURRENT_SOURCE_DIR}/bench/convergence_tables.cpp)

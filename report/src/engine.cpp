@@ -174,12 +174,6 @@ std::string sha256_of(const std::string& path) {
   return line.substr(0, 64);
 }
 
-void require_tools() {
-  require_gnuplot();
-  if (std::system("command -v sha256sum >/dev/null 2>&1") != 0)
-    throw std::runtime_error("sha256sum not found: dissel report checksums its inputs with GNU coreutils' sha256sum");
-}
-
 // The PDF of the page, printed by headless Chromium (Debian's chromium), A4 as the page's
 // print style sets it. Empty when Chromium is not installed (the report then says so).
 std::string find_chromium() {
@@ -790,16 +784,6 @@ Json run_inverse(const ReportInverse& c, const InverseInput& in, const Simulatio
 }
 
 // Every data file a calibration campaign reads (its "file" keys), relative to its folder.
-std::vector<std::string> calibration_data_files(const std::string& path) {
-  std::vector<std::string> files;
-  const Json j = Json::parse(read_file(path), nullptr, false);
-  if (!j.is_object() || !j.contains("data") || !j["data"].is_array()) return files;
-  const fs::path base = fs::absolute(path).parent_path();
-  for (const auto& d : j["data"])
-    if (d.is_object() && d.contains("file") && d["file"].is_string())
-      files.push_back(fs::absolute(base / d["file"].get<std::string>()).lexically_normal().string());
-  return files;
-}
 
 // ---- the summary: what a client reads first (issue 17). Every number in it is copied from
 // the section it summarises, whose pointer is given beside it ("from"), so the two agree.
@@ -968,12 +952,44 @@ Ship patched_ship(const std::string& path, const RunOptions& o) {
 
 }  // namespace
 
+std::string report_ship_file(const ReportCampaign& c) {
+  if (!c.ship_file.empty()) return c.ship_file;
+  const JsonDocument doc = read_json_document(c.calibration_file);
+  const Json& j = doc.json();
+  if (!j.is_object() || !j.contains("ship") || !j["ship"].is_string() || j["ship"].get<std::string>().empty())
+    throw InputError(c.calibration_file, "/ship", "the ship file's path", j.is_object() && j.contains("ship") ? j["ship"].dump() : "none");
+  const fs::path rel = j["ship"].get<std::string>();
+  return fs::absolute(rel.is_absolute() ? rel : fs::path(c.calibration_file).parent_path() / rel).lexically_normal().string();
+}
+
+std::vector<std::string> report_input_files(const ReportCampaign& c) {
+  std::vector<std::string> inputs = c.input_files;
+  auto add = [&](const std::string& p) {
+    const std::string a = fs::absolute(p).lexically_normal().string();
+    if (std::find(inputs.begin(), inputs.end(), a) == inputs.end()) inputs.push_back(a);
+  };
+  if (c.calibration_file.empty()) return inputs;
+  add(report_ship_file(c));
+  const Json j = Json::parse(read_file(c.calibration_file), nullptr, false);
+  if (!j.is_object() || !j.contains("data") || !j["data"].is_array()) return inputs;
+  const fs::path base = fs::absolute(c.calibration_file).parent_path();
+  for (const auto& d : j["data"])
+    if (d.is_object() && d.contains("file") && d["file"].is_string()) add((base / d["file"].get<std::string>()).string());
+  return inputs;
+}
+
+void require_report_tools() {
+  require_gnuplot();
+  if (std::system("command -v sha256sum >/dev/null 2>&1") != 0)
+    throw std::runtime_error("sha256sum not found: dissel report checksums its inputs with GNU coreutils' sha256sum");
+}
+
 Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
   const auto t_start = Clock::now();
   const std::string started = utc_now();
   // Everything that can be wrong with the input is found before anything runs.
-  require_tools();
-  std::vector<std::string> inputs = c.input_files;
+  require_report_tools();
+  std::vector<std::string> inputs = report_input_files(c);
   auto add_input = [&](const std::string& p) {
     if (p.empty()) return;
     const std::string a = fs::absolute(p).lexically_normal().string();
@@ -984,9 +1000,7 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
   if (!c.calibration_file.empty()) {
     cal = calibration::load_campaign(c.calibration_file, calibration::ShipPatches{o.ship_patches, o.patch_source});
     if (c.settings.threads != 0) cal->threads = c.settings.threads;
-    add_input(cal->ship_path);
     add_input(cal->ship.hull_source.path);
-    for (const auto& f : calibration_data_files(c.calibration_file)) add_input(f);
   } else {
     given_ship = patched_ship(c.ship_file, o);
     add_input(given_ship->hull_source.path);

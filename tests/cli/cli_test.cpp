@@ -988,6 +988,65 @@ TEST_F(CliTest, SweepBadInputNamesTheFileAndThePlaceAndWritesNothing) {
   EXPECT_NE(no_out.err.find("--out"), std::string::npos) << no_out.err;
 }
 
+// A report campaign as the manoeuvre: one report per ship variant under reports/, each the
+// report `dissel report` writes for that ship (here the declared rudder area against the
+// campaign run as it is), the outputs read by JSON pointer; a rerun reuses a case only with
+// its report folder; bad report sweeps stop before anything runs.
+TEST_F(CliTest, SweepOfAReportCampaignIsOneReportPerVariant) {
+  const std::string campaign = project_path("data/campaigns/kvlcc2-l7.json");
+  const std::string body = R"({"manoeuvre": "report", "campaign": )" + Json(campaign).dump() + R"(,
+    "axes": {"/rudders/0/area_m2": [0.045, 0.0539]},
+    "outputs": ["/imo/overall", "/manoeuvres/1/measures/tactical_diameter_lpp", "/no/such/value"]})";
+  write_text(dir_ / "s.json", body);
+  const Result r = dissel("sweep s.json --out o --json --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_of(r)["computed"], 2);
+  const auto rows = sweep_rows(dir_ / "o" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  const Result single = dissel("report " + quoted(campaign) + " --out single");
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const Json alone = Json::parse(read_text(dir_ / "single" / "report.json"));
+  const Json declared = Json::parse(read_text(dir_ / "o" / "reports" / "00001" / "report.json"));
+  const Json smaller = Json::parse(read_text(dir_ / "o" / "reports" / "00000" / "report.json"));
+  for (const char* key : {"manoeuvres", "imo", "summary"}) {
+    Json a = alone[key], b = declared[key];
+    if (a.is_array())
+      for (std::size_t i = 0; i < a.size(); ++i) a[i].erase("seconds"), b[i].erase("seconds");
+    EXPECT_EQ(a, b) << key;
+  }
+  const double td = declared["manoeuvres"][1]["measures"]["tactical_diameter_lpp"].get<double>();
+  EXPECT_EQ(std::stod(rows[1].at("/manoeuvres/1/measures/tactical_diameter_lpp")), td);
+  EXPECT_EQ(rows[1].at("/imo/overall"), declared["imo"]["overall"].get<std::string>());
+  EXPECT_EQ(rows[1].at("/no/such/value"), "");
+  // The smaller rudder turns wider (the MMG rudder force scales with its area).
+  EXPECT_GT(smaller["manoeuvres"][1]["measures"]["tactical_diameter_lpp"].get<double>(), td + 0.05);
+  // A rerun reuses both; without its report folder a case is run again.
+  fs::remove_all(dir_ / "o" / "reports" / "00000");
+  const Result again = dissel("sweep s.json --out o --json --quiet");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(json_of(again)["computed"], 1);
+  EXPECT_EQ(json_of(again)["reused"], 1);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "reports" / "00000" / "report.html"));
+
+  const std::string head = R"({"manoeuvre": "report", "campaign": )" + Json(campaign).dump() + ", ";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {head + R"("axes": {"rudder_deg": [10]}, "outputs": ["/imo/overall"]})", "/axes/rudder_deg: expected a JSON pointer into the ship file"},
+      {head + R"("axes": {"/rudders/0/area_m2": [0.05]}, "outputs": ["imo"]})", "/outputs/0: expected a JSON pointer into report.json"},
+      {head + R"("axes": {"/rudders/0/area_m2": [0.05]}})", "/outputs: expected the required key"},
+      {head + R"("ship": "x.json", "axes": {"/rudders/0/area_m2": [0.05]}, "outputs": ["/imo"]})", "/ship: expected no ship for a report campaign"},
+      {head + R"("axes": {"/rudders/0/max_angle_deg": [30]}, "outputs": ["/imo"]})", "rudder_deg"},
+      {R"({"manoeuvre": "report", "campaign": "none.json", "axes": {"/mass/mass_kg": [1]}, "outputs": ["/imo"]})", "none.json"},
+  };
+  for (const auto& [text, message] : bad) {
+    SCOPED_TRACE(text);
+    write_text(dir_ / "b.json", text);
+    const Result b = dissel("sweep b.json --out bo");
+    EXPECT_EQ(b.exit_code, 2);
+    EXPECT_NE(b.err.find(message), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bo"));
+  }
+}
+
 #ifdef DISSEL_MPIEXEC
 // On two MPI ranks the cases are shared out and the tables are those of one process, byte
 // for byte.

@@ -16,7 +16,7 @@
 
 #include "commands.h"
 #include "dissel/core/error.h"
-#include "dissel/manoeuvres/sweep.h"
+#include "dissel/report/sweep.h"
 
 #ifdef DISSEL_HAVE_MPI
 #include <mpi.h>

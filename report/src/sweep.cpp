@@ -1,4 +1,4 @@
-#include "dissel/manoeuvres/sweep.h"
+#include "dissel/report/sweep.h"
 #include "dissel/core/units.h"
 
 #include <algorithm>
@@ -26,6 +26,7 @@
 #include "dissel/io/ship_file.h"
 #include "dissel/manoeuvres/measures.h"
 #include "dissel/manoeuvres/results_json.h"
+#include "dissel/report/report.h"
 
 namespace dissel {
 namespace {
@@ -118,6 +119,28 @@ nlohmann::json run_case(const SweepPlan& plan, const SweepCase& c, const Simulat
   return zigzag_result_json(ship, c.rudder_deg, c.check_deg, setup, run, m);
 }
 
+// A report sweep's case: the campaign run on the case's ship into its own folder; its result
+// is the report's report.json. Throws where the report cannot be made.
+nlohmann::json run_report_case(const SweepPlan& plan, const SweepCase& c, const std::string& out_dir) {
+  report::RunOptions o;
+  o.out_dir = sweep_report_path(out_dir, c.index);
+  o.out_source = plan.source;
+  o.out_field = "case " + std::to_string(c.index);
+  o.command_line = "dissel sweep " + plan.source + " (case " + std::to_string(c.index) + ")";
+  o.pdf = false;
+  o.ship_patches = plan.ship_patches[c.ship_variant];
+  o.patch_source = "the sweep " + plan.source + " (case " + std::to_string(c.index) + ")";
+  return report::run_report(*plan.campaign, o).report;
+}
+
+// An output of a stored result: a key of a manoeuvre's JSON, or a report's JSON pointer
+// (null where that report has no such value).
+nlohmann::json output_value(const SweepPlan& plan, const nlohmann::json& result, const std::string& key) {
+  if (plan.manoeuvre != "report") return result.at(key);
+  const nlohmann::json::json_pointer p(key);
+  return result.contains(p) ? result.at(p) : nlohmann::json();
+}
+
 // The simulation models of the ships, built on first use by the thread that asks first (the
 // others wait for it), and dropped once the cases are handed out past their ship: cases come
 // grouped by ship (SweepPlan::dispatch_order), and a case still running holds its own
@@ -172,18 +195,31 @@ std::vector<std::string> sweep_output_keys(const std::string& manoeuvre) {
 SweepPlan read_sweep(const std::string& path) {
   const std::string text = read_file(path);
   const JsonDocument doc(text, path);
-  const JsonObject top = doc.root().object({"ship", "manoeuvre", "settings", "axes", "outputs", "notes"});
+  const JsonObject top = doc.root().object({"ship", "campaign", "manoeuvre", "settings", "axes", "outputs", "notes"});
   SweepPlan plan;
   plan.source = path;
   if (auto notes = top.optional("notes"))
     for (const JsonValue& n : notes->array("an array of strings")) n.string("a string");
 
-  // The base ship, resolved against the sweep file's folder, read and checked whole.
-  {
-    const fs::path rel = top["ship"].non_empty_string("the ship file's path, relative to the sweep file's folder");
-    plan.ship_path = (rel.is_absolute() ? rel : fs::path(path).parent_path() / rel).lexically_normal().string();
+  // The base ship, resolved against the sweep file's folder, read and checked whole; for a
+  // report campaign, the campaign (read and checked whole) names it.
+  plan.manoeuvre = top["manoeuvre"].choice({"turning", "zigzag", "report"});
+  const bool is_report = plan.manoeuvre == "report";
+  auto relative_to_sweep = [&](const fs::path& rel) {
+    return (rel.is_absolute() ? rel : fs::path(path).parent_path() / rel).lexically_normal().string();
+  };
+  if (is_report) {
+    if (auto v = top.optional("ship")) v->fail("no ship for a report campaign (the campaign names its ship)", "a ship");
+    if (auto v = top.optional("settings"))
+      v->fail("no settings for a report campaign (the campaign holds its own)", "settings");
+    plan.campaign = report::load_report_campaign(
+        relative_to_sweep(top["campaign"].non_empty_string("the report campaign's path, relative to the sweep file's folder")));
+    report::require_report_tools();
+    plan.ship_path = report::report_ship_file(*plan.campaign);
+  } else {
+    if (auto v = top.optional("campaign")) v->fail("a campaign only with \"manoeuvre\": \"report\"", "a campaign");
+    plan.ship_path = relative_to_sweep(top["ship"].non_empty_string("the ship file's path, relative to the sweep file's folder"));
   }
-  plan.manoeuvre = top["manoeuvre"].choice({"turning", "zigzag"});
   const std::string ship_text = read_file(plan.ship_path);
   const JsonDocument ship_doc(ship_text, plan.ship_path);
   const Ship base = load_ship(plan.ship_path);
@@ -223,6 +259,10 @@ SweepPlan read_sweep(const std::string& path) {
     SweepAxis axis;
     axis.name = name;
     axis.ship_pointer = !name.empty() && name[0] == '/';
+    if (is_report && !axis.ship_pointer)
+      v.fail("a JSON pointer into the ship file of the campaign (\"/rudders/0/area_m2\"): a report campaign sets its "
+             "own speeds and rudder angles",
+             "the axis \"" + name + "\"");
     if (!axis.ship_pointer && !is_case_setting(name))
       v.fail("an axis named speed_kn, speed_m_s, rudder_deg, check_deg, propeller_rps or a JSON pointer into the "
              "ship file (\"/rudders/0/area_m2\")",
@@ -256,18 +296,37 @@ SweepPlan read_sweep(const std::string& path) {
   auto given = [&](const char* k) {
     return fixed.count(k) || std::any_of(plan.axes.begin(), plan.axes.end(), [&](const SweepAxis& a) { return a.name == k; });
   };
-  if (given("speed_kn") == given("speed_m_s"))
+  if (!is_report && given("speed_kn") == given("speed_m_s"))
     throw InputError(path, "/axes", "the approach speed once: speed_kn or speed_m_s, in settings or axes",
                      given("speed_kn") ? "both" : "neither");
-  if (!given("rudder_deg")) throw InputError(path, "/axes", "rudder_deg in settings or axes", "neither");
+  if (!is_report && !given("rudder_deg")) throw InputError(path, "/axes", "rudder_deg in settings or axes", "neither");
   if (plan.manoeuvre == "zigzag" && !given("check_deg"))
     throw InputError(path, "/axes", "check_deg in settings or axes for a zigzag", "neither");
   if (plan.manoeuvre == "turning" && given("check_deg"))
     throw InputError(path, "/manoeuvre", "check_deg only for a zigzag", "turning");
 
   // The outputs.
-  const std::vector<std::string> known = sweep_output_keys(plan.manoeuvre);
-  if (auto o = top.optional("outputs")) {
+  if (is_report) {
+    const JsonValue o = top["outputs"];
+    const std::string expected = "a non-empty array of JSON pointers into report.json (\"/summary/imo/overall\")";
+    const std::vector<JsonValue> outputs = o.array(expected);
+    if (outputs.empty()) o.fail(expected);
+    for (const JsonValue& e : outputs) {
+      const std::string k = e.string("a JSON pointer into report.json");
+      try {
+        if (k.empty()) throw std::invalid_argument("empty");
+        (void)nlohmann::json::json_pointer(k);
+      } catch (const std::exception&) {
+        e.fail("a JSON pointer into report.json (RFC 6901: \"/summary/imo/overall\")");
+      }
+      if (std::find(plan.outputs.begin(), plan.outputs.end(), k) != plan.outputs.end()) e.fail("each output once");
+      plan.outputs.push_back(k);
+    }
+  }
+  const std::vector<std::string> known = is_report ? std::vector<std::string>{} : sweep_output_keys(plan.manoeuvre);
+  if (is_report) {
+    // read above
+  } else if (auto o = top.optional("outputs")) {
     std::string list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
     const std::vector<JsonValue> outputs = o->array("a non-empty array of keys of the manoeuvre's result");
@@ -306,6 +365,7 @@ SweepPlan read_sweep(const std::string& path) {
     std::string assignments;
     std::size_t rest = v;
     std::vector<std::size_t> index(pointer_axes.size());
+    std::vector<std::pair<std::string, nlohmann::json>> patches;
     for (std::size_t k = pointer_axes.size(); k-- > 0;) {
       index[k] = rest % plan.axes[pointer_axes[k]].values.size();
       rest /= plan.axes[pointer_axes[k]].values.size();
@@ -313,9 +373,11 @@ SweepPlan read_sweep(const std::string& path) {
     for (std::size_t k = 0; k < pointer_axes.size(); ++k) {
       const SweepAxis& axis = plan.axes[pointer_axes[k]];
       patched[nlohmann::json::json_pointer(axis.name)] = axis.values[index[k]];
+      patches.emplace_back(axis.name, axis.values[index[k]]);
       assignments += (k ? ", " : "") + axis.name + " = " + axis.values[index[k]].dump();
     }
     ship_texts[v] = patched.dump();
+    plan.ship_patches.push_back(std::move(patches));
     if (pointer_axes.empty()) {
       plan.ships.push_back(base);
     } else {
@@ -334,6 +396,23 @@ SweepPlan read_sweep(const std::string& path) {
   // The cases (the first axis slowest, the last fastest), each with its values checked
   // against its ship and its key.
   const std::string& program = program_identity();
+  // A report campaign: every file it reads, by content (the hull's is in ship_hashes), and
+  // every rudder order it gives within each ship's stop, as `dissel report` checks them.
+  nlohmann::json campaign_hashes = nlohmann::json::array();
+  if (is_report) {
+    for (const std::string& file : report::report_input_files(*plan.campaign)) campaign_hashes.push_back(hash_hex(read_file(file)));
+    const report::ReportCampaign& rc = *plan.campaign;
+    for (const Ship& ship : plan.ships) try {
+      for (const report::ReportManoeuvre& m : rc.manoeuvres) check_rudder_order(ship, m.rudder_deg, m.source, "rudder_deg (" + m.label + ")");
+      if (rc.imo.enabled) check_rudder_order(ship, rc.imo.rudder_deg, rc.source, "/imo/rudder_deg");
+      for (const report::ReportInverse& inv : rc.inverse) {
+        if (inv.synthetic) check_rudder_order(ship, inv.synthetic_rudder_deg, rc.source, inv.pointer + "/synthetic/rudder_deg");
+        if (inv.initial_rudder_deg) check_rudder_order(ship, *inv.initial_rudder_deg, rc.source, inv.pointer + "/initial_rudder_deg");
+      }
+    } catch (const InputError& e) {
+      throw InputError(e.source() + " on the ship " + ship.source_file, e.location(), e.expected(), e.found());
+    }
+  }
   nlohmann::json setup_json = {{"approach_time_s", plan.setup.approach_time_s},
                                {"duration_s", plan.setup.duration_s},
                                {"output_interval_s", plan.setup.output_interval_s},
@@ -362,6 +441,16 @@ SweepPlan read_sweep(const std::string& path) {
       radix *= plan.axes[pointer_axes[k]].values.size();
     }
     c.ship_variant = variant;
+    if (is_report) {
+      if (!program.empty())
+        c.key = hash_hex(nlohmann::json{{"program", program},
+                                        {"manoeuvre", "report"},
+                                        {"campaign_files", campaign_hashes},
+                                        {"ship", ship_texts[variant]},
+                                        {"hull_file", ship_hashes[variant]}}
+                             .dump());
+      continue;
+    }
     std::optional<double> speed_kn = fixed_value("speed_kn"), speed_m_s = fixed_value("speed_m_s"),
                           rudder = fixed_value("rudder_deg"), check = fixed_value("check_deg"),
                           rps = fixed_value("propeller_rps");
@@ -410,6 +499,12 @@ std::string sweep_case_path(const std::string& out_dir, std::size_t index) {
   return (fs::path(out_dir) / "cases" / name).string();
 }
 
+std::string sweep_report_path(const std::string& out_dir, std::size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%05zu", index);
+  return (fs::path(out_dir) / "reports" / name).string();
+}
+
 std::optional<nlohmann::json> read_sweep_case(const SweepPlan& plan, const std::string& out_dir, std::size_t index,
                                               std::string* why) {
   auto fail = [&](const std::string& reason) -> std::optional<nlohmann::json> {
@@ -432,8 +527,13 @@ std::optional<nlohmann::json> read_sweep_case(const SweepPlan& plan, const std::
   const std::string status = j.value("status", std::string());
   if (status == "failed" && j.contains("error") && j["error"].is_string()) return j;
   if (status != "ok" || !j.contains("result") || !j["result"].is_object()) return fail("no result");
-  for (const std::string& k : plan.outputs)
-    if (!j["result"].contains(k)) return fail("no output " + k);
+  if (plan.manoeuvre == "report") {
+    // A report sweep's case also needs its report folder (a missing pointer is a null output).
+    if (!fs::is_regular_file(fs::path(sweep_report_path(out_dir, index)) / "report.json", ec)) return fail("without its report folder");
+  } else {
+    for (const std::string& k : plan.outputs)
+      if (!j["result"].contains(k)) return fail("no output " + k);
+  }
   return j;
 }
 
@@ -472,9 +572,13 @@ SweepCounts run_sweep_cases(const SweepPlan& plan, const std::string& out_dir, c
         const auto start = std::chrono::steady_clock::now();
         OrderedJson j = {{"case", c.index}, {"sweep_key", c.key}, {"axes", case_axes_json(plan, c)}};
         try {
-          const std::shared_ptr<const SimulationModel> model = models.get(c.ship_variant);
           j["status"] = "ok";
-          j["result"] = OrderedJson::parse(run_case(plan, c, *model).dump());
+          if (plan.manoeuvre == "report") {
+            j["result"] = OrderedJson::parse(run_report_case(plan, c, out_dir).dump());
+          } else {
+            const std::shared_ptr<const SimulationModel> model = models.get(c.ship_variant);
+            j["result"] = OrderedJson::parse(run_case(plan, c, *model).dump());
+          }
         } catch (const std::exception& e) {
           j["status"] = "failed";
           j["error"] = e.what();
@@ -509,7 +613,8 @@ SweepCounts run_sweep_cases(const SweepPlan& plan, const std::string& out_dir, c
 SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir) {
   SweepCounts counts;
   std::ostringstream csv;
-  csv << "# dissel sweep " << plan.source << ": " << plan.manoeuvre << " of " << plan.ship_path << ", "
+  csv << "# dissel sweep " << plan.source << ": "
+      << (plan.campaign ? "the report campaign " + plan.campaign->source + " on " : plan.manoeuvre + " of ") << plan.ship_path << ", "
       << plan.cases.size() << " cases\n"
       << "# One row per case: its number (cases/NNNNN.json), the axes, the outputs, the status (ok or failed)\n"
       << "# and the message (the error of a failed case, the warnings of another). Units are in the names;\n"
@@ -537,7 +642,7 @@ SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir
     for (std::size_t a = 0; a < plan.axes.size(); ++a) csv << "," << csv_field(plan.axes[a].values[c.value_index[a]]);
     OrderedJson outputs = OrderedJson::object();
     for (const std::string& k : plan.outputs) {
-      const nlohmann::json v = ok ? stored->at("result").at(k) : nlohmann::json();
+      const nlohmann::json v = ok ? output_value(plan, stored->at("result"), k) : nlohmann::json();
       csv << "," << csv_field(v);
       outputs[k] = OrderedJson::parse(v.dump());
     }
@@ -547,6 +652,7 @@ SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir
     if (ok) row["warnings"] = OrderedJson::parse(warnings.dump());
     else row["error"] = message;
     row["file"] = fs::relative(sweep_case_path(out_dir, c.index), out_dir).string();
+    if (plan.campaign) row["report"] = fs::relative(sweep_report_path(out_dir, c.index), out_dir).string() + "/report.html";
     rows.push_back(std::move(row));
   }
   OrderedJson axes = OrderedJson::array();
@@ -558,6 +664,7 @@ SweepCounts write_sweep_tables(const SweepPlan& plan, const std::string& out_dir
   OrderedJson summary = {{"sweep", plan.source},
                          {"ship", plan.ship_path},
                          {"manoeuvre", plan.manoeuvre},
+                         {"campaign", plan.campaign ? OrderedJson(plan.campaign->source) : OrderedJson()},
                          {"axes", axes},
                          {"outputs", plan.outputs},
                          {"cases_total", plan.cases.size()},

@@ -1,7 +1,7 @@
-// Design sweeps: one manoeuvre (a turning circle or a zigzag) over the product of several
-// axes (approach speed, rudder angle, check angle, propeller rate, and any value of the ship
-// file named by a JSON pointer), each case written to its own file so that a stopped sweep
-// resumes where it was, then gathered into one table (docs/sweep.md).
+// Design sweeps: one manoeuvre (a turning circle, a zigzag, or a whole report campaign) over
+// the product of several axes (approach speed, rudder angle, check angle, propeller rate, and
+// any value of the ship file named by a JSON pointer), each case written to its own file so
+// that a stopped sweep resumes where it was, then gathered into one table (docs/sweep.md).
 //
 // The work splits in three, so that a process may run any share of the cases (a thread pool
 // here, MPI ranks in the dissel program): read_sweep checks the whole sweep file and every
@@ -11,8 +11,9 @@
 // never on which process or thread ran it, so the tables are the same for any split.
 //
 // A stored case is used only when its key matches: a hash of the program (core/
-// content_hash.h), the manoeuvre and its settings, the case's ship file as patched and the
-// bytes of its hull file, and the case's own values. A stale, corrupt or foreign file is
+// content_hash.h), the manoeuvre and its settings (for a report campaign: the bytes of every
+// file the campaign reads), the case's ship file as patched and the bytes of its hull file,
+// and the case's own values. A stale, corrupt or foreign file is
 // recomputed and overwritten, never used; files are written atomically (io/atomic_file.h).
 #pragma once
 
@@ -21,10 +22,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dissel/core/ship.h"
 #include "dissel/manoeuvres/manoeuvres.h"
+#include "dissel/report/campaign.h"
 
 namespace dissel {
 
@@ -50,12 +53,18 @@ struct SweepCase {
 
 struct SweepPlan {
   std::string source;     // the sweep file
-  std::string ship_path;  // the base ship file, as resolved
-  std::string manoeuvre;  // "turning" | "zigzag"
+  std::string ship_path;  // the base ship file, as resolved (a report campaign's: report_ship_file)
+  std::string manoeuvre;  // "turning" | "zigzag" | "report"
+  // A report sweep's campaign (report/report.h), each case run as `dissel report` would on
+  // the case's ship, into out_dir/reports/NNNNN/ (without the PDF).
+  std::optional<report::ReportCampaign> campaign;
   std::vector<SweepAxis> axes;
-  std::vector<std::string> outputs;  // keys of the manoeuvre's result JSON
+  // Keys of the manoeuvre's result JSON; for a report, JSON pointers into report.json.
+  std::vector<std::string> outputs;
   ManoeuvreSetup setup;  // the settings common to every case (speed, rudder and rate per case)
   std::vector<Ship> ships;  // one per distinct value of the ship-file axes; [0] alone without them
+  // Per ship: the ship-file axes' pointers and values that make it from the base ship.
+  std::vector<std::vector<std::pair<std::string, nlohmann::json>>> ship_patches;
   std::vector<SweepCase> cases;
   // The order cases are handed out in: grouped by ship, so that a process holds the
   // model of about one ship at a time.
@@ -75,6 +84,8 @@ std::vector<std::string> sweep_output_keys(const std::string& manoeuvre);
 
 // out_dir/cases/NNNNN.json (five digits or more).
 std::string sweep_case_path(const std::string& out_dir, std::size_t index);
+// A report sweep's case folder: out_dir/reports/NNNNN.
+std::string sweep_report_path(const std::string& out_dir, std::size_t index);
 
 // The stored file of a case, when it exists, parses and carries the case's number and key;
 // otherwise nullopt and, in `why`, what was wrong ("" for no file).
