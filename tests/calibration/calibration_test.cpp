@@ -803,6 +803,32 @@ TEST(CaptiveData5514, NoYawLinearInSmallDriftMeetsTwoPercentOnTheSmallDriftRows)
             << 100 * sway << " %\n";
 }
 
+// A sweep's variant of a calibration (docs/sweep.md): values set in the ship after the
+// campaign's ship_overrides, which then also start the constants they name; a patch that
+// does not fit the ship names its source; the fingerprint follows the patches.
+TEST(Campaign, ShipPatchesSetTheShipAfterTheOverrides) {
+  const std::string path = test::project_path("calibration/kvlcc2.json");
+  const Campaign plain = load_campaign(path);
+  const Campaign patched = load_campaign(path, ShipPatches{{{"/rudders/0/area_m2", 0.06}}, "the sweep s.json (case 2)"});
+  EXPECT_EQ(plain.ship.rudders.at(0).area_m2, 0.0539);
+  EXPECT_EQ(patched.ship.rudders.at(0).area_m2, 0.06);
+  EXPECT_EQ(patched.ship_json["rudders"][0]["area_m2"], 0.06);
+  EXPECT_NE(plain.fingerprint, patched.fingerprint);
+  try {
+    (void)load_campaign(path, ShipPatches{{{"/rudders/0/area_m2", -1.0}}, "the sweep s.json (case 2)"});
+    ADD_FAILURE() << "a negative rudder area was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("as the sweep s.json (case 2) sets it"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/rudders/0/area_m2"), std::string::npos) << e.what();
+  }
+  try {
+    (void)load_campaign(path, ShipPatches{{{"/no/such", 1.0}}, "the sweep s.json (case 2)"});
+    ADD_FAILURE() << "a pointer outside the ship was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the sweep s.json (case 2): /no/such"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CampaignFiles, EveryShippedCampaignLoads) {
   // Each file under calibration/ is read as `dissel calibrate` reads it: a study that rots
   // (a renamed constant, a moved data file) fails here, not in a user's hands.
