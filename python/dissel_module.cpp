@@ -96,9 +96,9 @@ ManoeuvreSetup setup_of(std::optional<double> speed_m_s, std::optional<double> s
   if (propeller_rps) s.propeller_rps = positive(*propeller_rps, "propeller_rps", "a positive, finite rate [1/s]");
   if (!std::isfinite(heading_deg)) throw InputError(kSource, "initial_heading_deg", "a finite heading [deg]", format_number(heading_deg));
   s.initial_heading_rad = heading_deg * kDegree;
-  if (integrator != "rk4" && integrator != "dopri5")
-    throw InputError(kSource, "integrator", "\"rk4\" or \"dopri5\"", "\"" + integrator + "\"");
-  s.integrator.method = integrator;
+  const auto method = enum_from_name<Integrator>(integrator);
+  if (!method) throw InputError(kSource, "integrator", "\"rk4\" or \"dopri5\"", "\"" + integrator + "\"");
+  s.integrator.method = *method;
   s.integrator.time_step_s = positive(time_step_s, "time_step_s", "a positive step [s]");
   s.output_interval_s = positive(output_interval_s, "output_interval_s", "a positive interval [s]");
   if (tolerance)

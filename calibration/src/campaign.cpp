@@ -231,7 +231,7 @@ void read_manoeuvre_setup(const JsonObject& o, ManoeuvreSetup& s, const JsonObje
   if (auto v = get("duration_s")) s.duration_s = v->positive("a positive duration in s");
   if (auto v = get("output_interval_s")) s.output_interval_s = v->positive("a positive output interval in s");
   if (auto v = get("time_step_s")) s.integrator.time_step_s = v->positive("a positive time step in s");
-  if (auto v = get("integrator")) s.integrator.method = v->choice({"rk4", "dopri5"});
+  if (auto v = get("integrator")) s.integrator.method = *enum_from_name<Integrator>(v->choice({"rk4", "dopri5"}));
   if (s.duration_s > 1e6) throw InputError(o.value().source(), o.pointer() + "/duration_s", "a duration up to 1e6 s", format_number(s.duration_s));
   if (s.duration_s / s.integrator.time_step_s > 1e7)
     throw InputError(o.value().source(), o.pointer() + "/time_step_s", "at most 1e7 steps per run",
@@ -1619,7 +1619,7 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
   j["ship_file"] = c.ship_path;
   j["ship"] = c.ship.name;
   j["hull_model"] = c.ship.forces.hull.model;
-  j["rudder_model"] = c.ship.forces.rudder.model;
+  j["rudder_model"] = name_of(c.ship.forces.rudder.model);
   j["status"] = r.status;
   j["message"] = r.message;
   // How each time series is simulated: its segments, their length and where it came from.
@@ -1704,15 +1704,15 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
       warnings.push_back(c.constants[k].name +
                          ": captive tests hold the ship without yaw rate, so omega_turn = 0 and [BK4] gives no blocked "
                          "area (spec section 4): only free-running data (turning, zigzag, time series) can calibrate it");
-    if (none && c.targets[k].kind == ConstantTarget::Kind::kSlipstream && c.ship.forces.rudder.model == "mmg")
+    if (none && c.targets[k].kind == ConstantTarget::Kind::kSlipstream && c.ship.forces.rudder.model == RudderModel::kMmg)
       warnings.push_back(c.constants[k].name + ": the MMG rudder model takes its inflow from epsilon and kappa, not from k_s");
     if (none && c.targets[k].kind == ConstantTarget::Kind::kCrossFlow && c.ship.forces.hull.model != "dissel")
       warnings.push_back(c.constants[k].name + ": only the dissel hull model has a cross-flow drag term");
     if (none && c.targets[k].kind == ConstantTarget::Kind::kLiftFraction &&
         (c.ship.forces.hull.model != "dissel" || !c.ship.forces.hull.dissel.lift))
       warnings.push_back(c.constants[k].name + ": only the dissel hull model with \"lift\": true has a lift fraction");
-    if (none && c.targets[k].kind == ConstantTarget::Kind::kRudderBlocking && c.ship.forces.rudder.model != "blocking")
-      warnings.push_back(c.constants[k].name + ": the rudder model \"" + c.ship.forces.rudder.model + "\" has no blocking term");
+    if (none && c.targets[k].kind == ConstantTarget::Kind::kRudderBlocking && c.ship.forces.rudder.model != RudderModel::kBlocking)
+      warnings.push_back(c.constants[k].name + ": the rudder model \"" + name_of(c.ship.forces.rudder.model) + "\" has no blocking term");
   }
   id["warnings"] = warnings;
   j["identifiability"] = id;

@@ -308,7 +308,7 @@ Json ship_json(const Ship& ship, const SimulationModel& model, const std::string
           {"file", ship.source_file},
           {"origin", origin},
           {"hull_model", ship.forces.hull.model},
-          {"rudder_model", ship.forces.rudder.model},
+          {"rudder_model", name_of(ship.forces.rudder.model)},
           {"particulars",
            {{"length_pp_m", ship.particulars.length_pp_m}, {"beam_m", ship.particulars.beam_m},
             {"draft_m", ship.particulars.draft_m}, {"depth_m", ship.particulars.depth_m},

@@ -228,7 +228,7 @@ SweepPlan read_sweep(const std::string& path) {
   std::map<std::string, JsonValue> fixed;  // case settings given once
   plan.setup.duration_s = plan.manoeuvre == "turning" ? 600.0 : 300.0;
   plan.setup.output_interval_s = 0.5;
-  plan.setup.integrator.method = "dopri5";
+  plan.setup.integrator.method = Integrator::kDopri5;
   plan.setup.integrator.time_step_s = 0.05;
   if (auto settings = top.optional("settings")) {
     const JsonObject s = settings->object(kSettingsKeys);
@@ -241,10 +241,10 @@ SweepPlan read_sweep(const std::string& path) {
       plan.setup.duration_s = v->in_range(0.0, kMaxDurationS, "a positive duration after the execute in s, at most a day");
     if (auto v = s.optional("output_interval_s")) plan.setup.output_interval_s = v->positive("a positive interval in s");
     if (auto v = s.optional("time_step_s")) plan.setup.integrator.time_step_s = v->positive("a positive step in s");
-    if (auto v = s.optional("integrator")) plan.setup.integrator.method = v->choice({"dopri5", "rk4"});
+    if (auto v = s.optional("integrator")) plan.setup.integrator.method = *enum_from_name<Integrator>(v->choice({"dopri5", "rk4"}));
     if (auto v = s.optional("tolerance"))
       apply_tolerance(plan.setup.integrator, v->number("a tolerance"), path, v->pointer(),
-                      "\"integrator\": \"" + plan.setup.integrator.method + "\"", "\"integrator\": \"dopri5\"");
+                      "\"integrator\": \"" + name_of(plan.setup.integrator.method) + "\"", "\"integrator\": \"dopri5\"");
   }
 
   // The axes, in the file's order (the JSON reader keeps objects sorted, so the order is
@@ -416,7 +416,7 @@ SweepPlan read_sweep(const std::string& path) {
   nlohmann::json setup_json = {{"approach_time_s", plan.setup.approach_time_s},
                                {"duration_s", plan.setup.duration_s},
                                {"output_interval_s", plan.setup.output_interval_s},
-                               {"integrator", plan.setup.integrator.method},
+                               {"integrator", name_of(plan.setup.integrator.method)},
                                {"time_step_s", plan.setup.integrator.time_step_s},
                                {"relative_tolerance", plan.setup.integrator.relative_tolerance},
                                {"absolute_tolerance", plan.setup.integrator.absolute_tolerance},

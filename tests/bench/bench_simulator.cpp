@@ -27,10 +27,10 @@ void turning(benchmark::State& state, const char* ship_file, double speed, doubl
   setup.duration_s = duration;
   setup.output_interval_s = step > 0.0 ? 1.0 : 0.5;
   if (step > 0.0) {
-    setup.integrator.method = "rk4";
+    setup.integrator.method = dissel::Integrator::kRk4;
     setup.integrator.time_step_s = step;
   } else {
-    setup.integrator.method = "dopri5";
+    setup.integrator.method = dissel::Integrator::kDopri5;
     setup.integrator.time_step_s = 0.05;
     setup.integrator.relative_tolerance = setup.integrator.absolute_tolerance = tolerance;
   }

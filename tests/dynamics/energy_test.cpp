@@ -50,7 +50,7 @@ std::vector<double> released(Ship ship, bool dissipation) {
   ship.forces.vertical_damping = {};
   ship.forces.roll_damping = {};
   if (!dissipation) {
-    ship.forces.radiation_damping.model = "none";
+    ship.forces.radiation_damping.model = RadiationDampingModel::kNone;
     ship.forces.hull.dissel.friction = false;
     ship.rudders.clear();
   }
@@ -108,7 +108,7 @@ double swing(const SimulationResult& r, int index, double t0, double t1) {
 TEST(Energy, Flow5514AtSpeedHeaveAndRollSwingsDoNotGrowWithoutDeclaredVerticalDamping) {
   Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
   ship.forces.vertical_damping = {};
-  ASSERT_EQ(ship.forces.radiation_damping.model, "froude_krylov");
+  ASSERT_EQ(ship.forces.radiation_damping.model, RadiationDampingModel::kFroudeKrylov);
   const SimulationModel m = build_simulation_model(ship);
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = 18 * 1852.0 / 3600.0;

@@ -20,7 +20,7 @@ SimulationModel wigley_without_hull_forces() {
   Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
   ship.rudders.clear();
   ship.forces = ForcesSpec{};  // hull "none", no damping
-  ship.forces.radiation_damping.model = "none";
+  ship.forces.radiation_damping.model = RadiationDampingModel::kNone;
   return build_simulation_model(ship);
 }
 
@@ -157,7 +157,7 @@ TEST(FreeMotion, RadiationDampingGivesItsLogarithmicDecrement) {
   Ship ship = load_ship(test::project_path("data/ships/wigley.json"));
   ship.rudders.clear();
   ship.forces = ForcesSpec{};
-  ship.forces.radiation_damping.model = "froude_krylov";
+  ship.forces.radiation_damping.model = RadiationDampingModel::kFroudeKrylov;
   const SimulationModel m = build_simulation_model(ship);
   const double lpp = ship.particulars.length_pp_m;
   const Equilibrium eq = solve_equilibrium(ship.hull, ship.water, m.mass_kg, m.cog_hull_m, 0.5 * lpp, lpp, "wigley");

@@ -68,7 +68,7 @@ TEST(Stability, Flow5514HeaveModeDecaysInTheSimulationAtTheRateOfItsMode) {
   // (Until 2026-12-21 the undamped mode grew, +0.0061 1/s, through the steady Kirchhoff terms
   // of heave and pitch that the anchor no longer adds: docs/forward-model.md.)
   Ship ship = load_ship(test::project_path("data/ships/5514-calibrated.json"));
-  ship.forces.radiation_damping.model = "none";
+  ship.forces.radiation_damping.model = RadiationDampingModel::kNone;
   ship.forces.vertical_damping = {};
   ship.forces.vertical_damping.heave_damping_ratio = 0.02;
   const SimulationModel m = build_simulation_model(ship);

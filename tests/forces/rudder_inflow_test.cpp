@@ -25,7 +25,7 @@ TEST(RudderSlope, AspectRatioSlopeAgreesWithTheVortexLatticeOfTheBlade) {
   const Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"),
                               ShipParseOptions{.build_hull = false});
   const Rudder& rd = ship.rudders.front();
-  ASSERT_EQ(ship.forces.rudder.normal_force_slope, "aspect_ratio");
+  ASSERT_EQ(ship.forces.rudder.normal_force_slope, NormalForceSlope::kAspectRatio);
   const double slope = rudder_normal_force_slope(ship.forces.rudder, rd);
   // The blade as a trapezoid (root and tip chords over the span, straight quarter-chord line),
   // solved as a wing in an infinite fluid: lift per unit dynamic pressure, area and angle.
@@ -46,10 +46,10 @@ TEST(RudderSlope, AspectRatioSlopeAgreesWithTheVortexLatticeOfTheBlade) {
   // Through the rudder model, at a small angle in straight flow: the flat plate's force
   // times that slope.
   Ship flat = ship;
-  flat.forces.rudder.normal_force_slope = "flat_plate";
-  flat.forces.rudder.inflow = "slipstream";
+  flat.forces.rudder.normal_force_slope = NormalForceSlope::kFlatPlate;
+  flat.forces.rudder.inflow = RudderInflow::kSlipstream;
   Ship wing_ship = flat;
-  wing_ship.forces.rudder.normal_force_slope = "aspect_ratio";
+  wing_ship.forces.rudder.normal_force_slope = NormalForceSlope::kAspectRatio;
   ModelParameters<double> p;
   p.slipstream_factor = 1.0;
   const double delta = 3.0 * kDeg;
@@ -64,7 +64,7 @@ TEST(RudderSlope, AspectRatioSlopeAgreesWithTheVortexLatticeOfTheBlade) {
 TEST(RudderInflow, ThePropellerRaceLoadsOnlyThePartOfTheBladeBehindTheDisk) {
   Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"),
                         ShipParseOptions{.build_hull = false});
-  ASSERT_EQ(ship.forces.rudder.inflow, "actuator_disk");
+  ASSERT_EQ(ship.forces.rudder.inflow, RudderInflow::kActuatorDisk);
   ModelParameters<double> p;
   PropellerOutput<double> prop;
   prop.thrust_loading.push_back(3.0);   // a heavily loaded screw, C_T = 3

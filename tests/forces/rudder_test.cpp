@@ -118,7 +118,7 @@ TEST(Rudder, BlockingRemovesTheEffectArea) {
 
 TEST(Rudder, LowAspectLiftIsThePapersEmpiricalLine) {
   Ship ship = one_rudder_ship();
-  ship.forces.rudder.model = "low_aspect_lift";
+  ship.forces.rudder.model = RudderModel::kLowAspectLift;
   const Rudder& rd = ship.rudders.front();
   ModelParameters<double> p;
   p.slipstream_factor = 1.6;
@@ -169,7 +169,7 @@ TEST(Rudder, BlockingForceIsNormalToTheBladeUnderDriftAndYawRate) {
 // The lift-curve model: lift normal to the inflow, induced drag c_l^2 / (pi AR) along it.
 TEST(Rudder, LowAspectLiftIsNormalToTheInflowWithInducedDragAlongIt) {
   Ship ship = one_rudder_ship();
-  ship.forces.rudder.model = "low_aspect_lift";
+  ship.forces.rudder.model = RudderModel::kLowAspectLift;
   const Rudder& rd = ship.rudders.front();
   ModelParameters<double> p;
   p.slipstream_factor = 1.0;

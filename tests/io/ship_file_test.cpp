@@ -160,37 +160,37 @@ TEST(ShipFile, OptionalSectionsTakeTheirDefaults) {
   EXPECT_EQ(s.forces.rudder.inflow, none.rudder.inflow);
   EXPECT_EQ(s.forces.rudder.actuator_disk_kappa, none.rudder.actuator_disk_kappa);
   EXPECT_EQ(s.forces.propulsion.wake_c2_plus, none.propulsion.wake_c2_plus);
-  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
-  EXPECT_EQ(s.forces.radiation_damping.model, "froude_krylov");  // computed from the mesh
+  EXPECT_EQ(s.forces.hydrostatics.model, HydrostaticsModel::kMesh);
+  EXPECT_EQ(s.forces.radiation_damping.model, RadiationDampingModel::kFroudeKrylov);  // computed from the mesh
   EXPECT_FALSE(s.forces.roll_damping.turning_roll_moment);
 }
 
 TEST(ShipFile, ForcesSubObjectsAndKeysAreOptional) {
   Json j = full_ship();
   j["forces"] = Json::object();
-  EXPECT_EQ(parse(j).forces.rudder.model, "blocking");
+  EXPECT_EQ(parse(j).forces.rudder.model, RudderModel::kBlocking);
   j["forces"] = {{"rudder", {{"inflow", "actuator_disk"}}},
                  {"propulsion", {{"wake_fraction", 0.25}}},
                  {"roll_damping", Json::object()},
                  {"hydrostatics", {{"model", "mesh"}}},
                  {"added_mass", {{"yaw_kg_m2", 7.0}}}};
   const Ship s = parse(j);
-  EXPECT_EQ(s.forces.rudder.model, "blocking");
-  EXPECT_EQ(s.forces.rudder.inflow, "actuator_disk");
+  EXPECT_EQ(s.forces.rudder.model, RudderModel::kBlocking);
+  EXPECT_EQ(s.forces.rudder.inflow, RudderInflow::kActuatorDisk);
   EXPECT_EQ(s.forces.rudder.actuator_disk_kappa, RudderModelSpec{}.actuator_disk_kappa);
   EXPECT_EQ(s.forces.propulsion.wake_fraction, 0.25);
   EXPECT_EQ(s.forces.propulsion.thrust_deduction, 0.0);
   EXPECT_EQ(s.forces.propulsion.wake_c2_minus, 1.0);
   EXPECT_EQ(s.forces.added_mass.yaw_kg_m2, 7.0);
   EXPECT_EQ(s.forces.added_mass.surge_kg, 0.0);
-  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_EQ(s.forces.hydrostatics.model, HydrostaticsModel::kMesh);
   EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kOffsets);
 
   j["forces"] = {
       {"rudder",
        {{"model", "low_aspect_lift"}, {"inflow", "actuator_disk"}, {"actuator_disk_kappa", 1.0}}}};
   const Ship lift = parse(j);
-  EXPECT_EQ(lift.forces.rudder.model, "low_aspect_lift");
+  EXPECT_EQ(lift.forces.rudder.model, RudderModel::kLowAspectLift);
   EXPECT_EQ(lift.forces.rudder.actuator_disk_kappa, 1.0);
 }
 
@@ -209,7 +209,7 @@ TEST(ShipFile, ReadsAFullForcesSection) {
   EXPECT_EQ(f.hull.mmg.j_z, 0.011);
   EXPECT_EQ(f.hull.mmg.draft_m, 0.46);
   EXPECT_EQ(f.hull.mmg.side_force_height_m, 0.23);
-  EXPECT_EQ(f.rudder.model, "mmg");
+  EXPECT_EQ(f.rudder.model, RudderModel::kMmg);
   EXPECT_EQ(f.rudder.mmg.t_r, 0.387);
   EXPECT_EQ(f.rudder.mmg.a_h, 0.312);
   EXPECT_EQ(f.rudder.mmg.x_h_nd, -0.464);
@@ -229,7 +229,7 @@ TEST(ShipFile, ReadsAFullForcesSection) {
   EXPECT_EQ(f.roll_damping.quadratic_n_m_s2, 12.5);
   EXPECT_TRUE(f.roll_damping.turning_roll_moment);
   EXPECT_EQ(f.roll_damping.turning_roll_lever_m, -0.05);
-  EXPECT_EQ(f.hydrostatics.model, "linear");
+  EXPECT_EQ(f.hydrostatics.model, HydrostaticsModel::kLinear);
   EXPECT_EQ(f.hydrostatics.gm_transverse_m, 0.125);
   EXPECT_EQ(f.hydrostatics.gm_longitudinal_m, 10.0);
   EXPECT_EQ(f.hydrostatics.waterplane_area_m2, 8.0);
@@ -277,7 +277,7 @@ TEST(ShipFile, LoadsTheKvlcc2ShipFileWithoutAHull) {
   const Ship s = load_ship(path);
   EXPECT_EQ(s.hull_source.kind, HullSource::Kind::kNone);
   EXPECT_TRUE(s.hull.triangles.empty());
-  EXPECT_EQ(s.forces.radiation_damping.model, "none");  // no mesh to compute it from
+  EXPECT_EQ(s.forces.radiation_damping.model, RadiationDampingModel::kNone);  // no mesh to compute it from
   EXPECT_EQ(s.water.density_kg_m3, 999.1);
   EXPECT_EQ(s.particulars.length_pp_m, 7.0);
   EXPECT_EQ(s.particulars.draft_m, 0.46);
@@ -301,7 +301,7 @@ TEST(ShipFile, LoadsTheKvlcc2ShipFileWithoutAHull) {
   EXPECT_EQ(f.hull.mmg.j_z, 0.011);
   EXPECT_EQ(f.hull.mmg.draft_m, 0.46);
   EXPECT_EQ(f.hull.mmg.side_force_height_m, 0.23);
-  EXPECT_EQ(f.rudder.model, "mmg");
+  EXPECT_EQ(f.rudder.model, RudderModel::kMmg);
   EXPECT_EQ(f.rudder.mmg.t_r, 0.387);
   EXPECT_EQ(f.rudder.mmg.f_alpha, 2.747);
   EXPECT_EQ(f.rudder.mmg.epsilon, 1.09);
@@ -317,7 +317,7 @@ TEST(ShipFile, LoadsTheKvlcc2ShipFileWithoutAHull) {
   EXPECT_EQ(f.roll_damping.linear_n_m_s, 368.0);
   EXPECT_EQ(f.roll_damping.quadratic_n_m_s2, 0.0);
   EXPECT_FALSE(f.roll_damping.turning_roll_moment);
-  EXPECT_EQ(f.hydrostatics.model, "linear");
+  EXPECT_EQ(f.hydrostatics.model, HydrostaticsModel::kLinear);
   EXPECT_EQ(f.hydrostatics.gm_transverse_m, 0.125);
   EXPECT_EQ(f.hydrostatics.gm_longitudinal_m, 10.0);
   EXPECT_EQ(f.hydrostatics.waterplane_area_m2, 8.0);
@@ -335,7 +335,7 @@ TEST(ShipFile, LoadsThe5514ShipFileWithDefaultForces) {
   EXPECT_GT(s.hull.triangles.size(), 1000u);
   EXPECT_EQ(s.forces.hull.model, "dissel");
   EXPECT_GT(s.forces.hull.dissel.cross_flow_drag, 0.0);
-  EXPECT_EQ(s.forces.hydrostatics.model, "mesh");
+  EXPECT_EQ(s.forces.hydrostatics.model, HydrostaticsModel::kMesh);
   EXPECT_FALSE(s.notes.empty());  // the decisions behind the file travel with it
 }
 

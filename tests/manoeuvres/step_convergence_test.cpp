@@ -26,7 +26,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 using Measures = std::map<std::string, double>;
 
 Measures turning(const SimulationModel& m, double speed, double rudder_deg, double duration, double dt,
-                 const std::string& method = "rk4") {
+                 Integrator method = Integrator::kRk4) {
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = speed;
   setup.duration_s = duration;
@@ -53,7 +53,7 @@ Measures turning(const SimulationModel& m, double speed, double rudder_deg, doub
 }
 
 Measures zigzag(const SimulationModel& m, double speed, double angle_deg, double duration, double dt,
-                const std::string& method = "rk4") {
+                Integrator method = Integrator::kRk4) {
   ManoeuvreSetup setup;
   setup.approach_speed_m_s = speed;
   setup.duration_s = duration;
@@ -119,10 +119,10 @@ TEST(StepConvergence, Kvlcc2Dopri5AtItsDefaultTolerancesMeetsTheConvergedRk4) {
   const SimulationModel m = ship("kvlcc2-l7.json");
   const double lpp = m.ship.particulars.length_pp_m, v = 1.1725;
   for (double rudder : {35.0, -35.0})
-    expect_converged(turning(m, v, rudder, 300.0, 0.05, "dopri5"), turning(m, v, rudder, 300.0, 0.005), lpp, v,
+    expect_converged(turning(m, v, rudder, 300.0, 0.05, Integrator::kDopri5), turning(m, v, rudder, 300.0, 0.005), lpp, v,
                      "dopri5 turn");
   for (double angle : {10.0, 20.0, -10.0})
-    expect_converged(zigzag(m, v, angle, 200.0, 0.05, "dopri5"), zigzag(m, v, angle, 200.0, 0.005), lpp, v,
+    expect_converged(zigzag(m, v, angle, 200.0, 0.05, Integrator::kDopri5), zigzag(m, v, angle, 200.0, 0.005), lpp, v,
                      "dopri5 zigzag");
 }
 
@@ -133,9 +133,9 @@ TEST(StepConvergence, Flow5514MeasuresAtTheReportStep) {
   expect_converged(turning(m, v, 35.0, 400.0, 0.5), turning(m, v, 35.0, 400.0, 0.1), lpp, v, "5514 turn");
   expect_converged(zigzag(m, v, 10.0, 200.0, 0.5), zigzag(m, v, 10.0, 200.0, 0.1), lpp, v, "5514 10/10");
   // The CLI's default, dopri5, on the potential-flow hull.
-  expect_converged(turning(m, v, 35.0, 400.0, 0.05, "dopri5"), turning(m, v, 35.0, 400.0, 0.1), lpp, v,
+  expect_converged(turning(m, v, 35.0, 400.0, 0.05, Integrator::kDopri5), turning(m, v, 35.0, 400.0, 0.1), lpp, v,
                    "5514 turn dopri5");
-  expect_converged(zigzag(m, v, 10.0, 200.0, 0.05, "dopri5"), zigzag(m, v, 10.0, 200.0, 0.1), lpp, v,
+  expect_converged(zigzag(m, v, 10.0, 200.0, 0.05, Integrator::kDopri5), zigzag(m, v, 10.0, 200.0, 0.1), lpp, v,
                    "5514 10/10 dopri5");
 }
 

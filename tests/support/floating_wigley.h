@@ -12,7 +12,7 @@ inline Ship floating_wigley(double heave_damping_ratio, double roll_damping_rati
   Ship ship = load_ship(project_path("data/ships/wigley.json"));
   ship.rudders.clear();
   ship.forces = ForcesSpec{};
-  ship.forces.radiation_damping.model = "none";
+  ship.forces.radiation_damping.model = RadiationDampingModel::kNone;
   ship.forces.vertical_damping.heave_damping_ratio = heave_damping_ratio;
   ship.forces.roll_damping.linear_damping_ratio = roll_damping_ratio;
   return ship;

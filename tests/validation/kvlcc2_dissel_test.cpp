@@ -50,7 +50,7 @@ TEST(Kvlcc2Flow, SelfPropulsionRateIsTheFreeRunningTestsRate) {
 // geometric inflow the same drift loads the rudder.
 TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
   Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7-dissel.json"));
-  ASSERT_EQ(ship.forces.rudder.inflow_angle, "hull_flow");
+  ASSERT_EQ(ship.forces.rudder.inflow_angle, RudderInflowAngle::kHullFlow);
   const SimulationModel model = build_simulation_model(ship);
   ASSERT_EQ(model.rudder_trailing_edge_x_m.size(), 1u);
   CaptiveCondition drift;
@@ -59,7 +59,7 @@ TEST(Kvlcc2Flow, TheHullStraightensTheFlowAtTheRudder) {
   drift.propeller_rps = 10.3;
   const CaptiveForces straightened = captive_forces(model, model.parameters, drift);
   EXPECT_NEAR(straightened.rudders.force.y(), 0.0, 1e-12);
-  ship.forces.rudder.inflow_angle = "geometric";
+  ship.forces.rudder.inflow_angle = RudderInflowAngle::kGeometric;
   const SimulationModel geometric = build_simulation_model(ship);  // the hull's data are cached
   const CaptiveForces raw = captive_forces(geometric, geometric.parameters, drift);
   EXPECT_LT(raw.rudders.force.y(), -0.01 * std::abs(straightened.hull.force.y()));  // stern pushed to starboard
@@ -101,7 +101,7 @@ TEST(Kvlcc2Flow, TheDoubleBodyHasTheHullsMirrorSymmetry) {
 TEST(Kvlcc2Hull, HullFlowInflowNeedsThePotentialFlowHull) {
   Ship ship = load_ship(test::project_path("data/ships/kvlcc2-l7.json"));
   ship.forces.rudder = RudderModelSpec{};
-  ship.forces.rudder.inflow_angle = "hull_flow";
+  ship.forces.rudder.inflow_angle = RudderInflowAngle::kHullFlow;
   try {
     build_simulation_model(ship);
     FAIL() << "accepted hull_flow on the MMG hull";

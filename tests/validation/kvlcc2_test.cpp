@@ -157,7 +157,7 @@ TEST(Kvlcc2, AdaptiveAndFixedStepIntegratorsAgree) {
   setup.duration_s = 60.0;
   setup.integrator.time_step_s = 0.02;
   const ManoeuvreRun rk4 = run_turning(model, model.parameters, setup, 35 * kDeg);
-  setup.integrator.method = "dopri5";
+  setup.integrator.method = Integrator::kDopri5;
   setup.integrator.relative_tolerance = 1e-8;
   setup.integrator.absolute_tolerance = 1e-8;
   const ManoeuvreRun dp = run_turning(model, model.parameters, setup, 35 * kDeg);

@@ -70,7 +70,7 @@ ManoeuvreSetup setup_from(const CommonOptions& o, double default_duration) {
     throw InputError("command line", "--time-step-s", "a positive step",
                      std::to_string(o.time_step_s));
   s.output_interval_s = o.output_interval_s;
-  s.integrator.method = o.integrator;
+  s.integrator.method = *enum_from_name<Integrator>(o.integrator);
   s.integrator.time_step_s = o.time_step_s;
   if (o.tolerance)
     apply_tolerance(s.integrator, *o.tolerance, "command line", "--tolerance", "--integrator " + o.integrator,

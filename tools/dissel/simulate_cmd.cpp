@@ -94,7 +94,7 @@ void report(const Ship& ship, const ManoeuvreSetup& setup, const ManoeuvreRun& r
             << (ship.propellers.empty()    ? " (no propeller)"
                 : run.propeller_rps_solved ? " (self-propulsion)"
                                            : "")
-            << ", " << setup.integrator.method << ": " << run.result.steps << " steps, "
+            << ", " << name_of(setup.integrator.method) << ": " << run.result.steps << " steps, "
             << run.result.records.size() << " samples\n"
             << std::setprecision(6) << "  final: x = " << x(kX) << " m, y = " << x(kY)
             << " m, heading = " << x(kYaw) / kDeg << " deg, u = " << x(kU) << " m/s, v = " << x(kV)

@@ -97,7 +97,7 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
             {"pitch_deg", x(kPitch) / kDeg},
             {"sinkage_m", model.rest_cog_z_m - x(kZ)}}},
           {"natural_period_s", {{"heave", period[0]}, {"roll", period[1]}, {"pitch", period[2]}}},
-          {"radiation_damping_model", ship.forces.radiation_damping.model},
+          {"radiation_damping_model", name_of(ship.forces.radiation_damping.model)},
           {"radiation_damping_ratio", {{"heave", ratio[0]}, {"roll", ratio[1]}, {"pitch", ratio[2]}}},
           {"radiation_damping",
            {{"order", {"heave", "roll", "pitch"}},
@@ -120,7 +120,7 @@ void register_stability_commands(CLI::App& app, std::vector<std::pair<CLI::App*,
                 << " iterations, largest scaled residual " << a.residual << ")\n";
       std::cout << std::fixed << std::setprecision(2) << "  uncoupled natural periods at rest: heave " << period[0]
                 << " s, roll " << period[1] << " s, pitch " << period[2] << " s; wave-radiation damping ("
-                << ship.forces.radiation_damping.model << "), fraction of critical: heave " << std::setprecision(4)
+                << name_of(ship.forces.radiation_damping.model) << "), fraction of critical: heave " << std::setprecision(4)
                 << ratio[0] << ", roll " << ratio[1] << ", pitch " << ratio[2] << "\n";
       std::cout << "  mode  eigenvalue [1/s]           period [s]  damping ratio   kinetic energy [%]: surge sway heave roll pitch yaw\n";
       int i = 0;

@@ -45,7 +45,7 @@ SimulationModel build_simulation_model(const Ship& ship) {
   // Rest hydrostatic stiffness in heave, roll and pitch, for the declared damping ratios.
   const double rho_g = ship.water.density_kg_m3 * ship.water.gravity_m_s2;
   double waterplane_m2 = 0.0, gm_t = 0.0, gm_l = 0.0;
-  if (ship.forces.hydrostatics.model == "linear") {
+  if (ship.forces.hydrostatics.model == HydrostaticsModel::kLinear) {
     m.rest_cog_z_m = ship.centre_of_gravity_m.z() - ship.particulars.draft_m;
     m.rest_volume_m3 = ship.mass_kg / ship.water.density_kg_m3;
     const HydrostaticsSpec& h = ship.forces.hydrostatics;
@@ -69,7 +69,7 @@ SimulationModel build_simulation_model(const Ship& ship) {
   }
 
   m.hull_model = make_hull_model(ship, m.cog_hull_m, rest);
-  if (ship.forces.rudder.model != "mmg" && ship.forces.rudder.inflow_angle == "hull_flow") {
+  if (ship.forces.rudder.model != RudderModel::kMmg && ship.forces.rudder.inflow_angle == RudderInflowAngle::kHullFlow) {
     const auto* hull = std::get_if<DisselHullModel>(&m.hull_model);
     if (!hull || !hull->data->options.lift)
       throw InputError(ship.source_file, "/forces/rudder/inflow_angle",
@@ -102,7 +102,7 @@ SimulationModel build_simulation_model(const Ship& ship) {
     const double mass = total_mass(2 + i, 2 + i);
     m.natural_frequency_rad_s[i] = stiffness[i] > 0.0 ? std::sqrt(stiffness[i] / mass) : 0.0;
   }
-  if (ship.forces.radiation_damping.model == "froude_krylov") {
+  if (ship.forces.radiation_damping.model == RadiationDampingModel::kFroudeKrylov) {
     // Term (i, j) at sqrt(omega_i omega_j); an off-diagonal term is held within
     // sqrt(B_ii B_jj), which it meets at a common frequency (Cauchy-Schwarz), so that the
     // matrix stays positive semi-definite and the damping never feeds energy in.

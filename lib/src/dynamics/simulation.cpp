@@ -103,7 +103,7 @@ SimulationResult simulate(const SimulationModel& model, const ModelParameters<do
   };
   const double out_dt = setup.output_interval_s;
   const IntegratorOptions& opt = setup.integrator;
-  const bool adaptive = opt.method != "rk4";
+  const bool adaptive = opt.method != Integrator::kRk4;
   // dopri5: the stages of the last attempt (for the dense output), and f(t, x) when the last
   // accepted step's k7 is it (no break or switch at its end).
   Dopri5Stages<StateVector<double>> stages;

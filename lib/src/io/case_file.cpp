@@ -148,9 +148,9 @@ void read_integrator(const JsonValue& value, SimulationCase& c) {
   const JsonObject n = value.object(
       {"method", "time_step_s", "relative_tolerance", "absolute_tolerance", "max_step_s"});
   if (auto m = n.optional("method")) {
-    c.integrator.method = m->non_empty_string("\"rk4\" or \"dopri5\"");
-    if (c.integrator.method != "rk4" && c.integrator.method != "dopri5")
-      m->fail("\"rk4\" or \"dopri5\"");
+    const auto method = enum_from_name<Integrator>(m->non_empty_string("\"rk4\" or \"dopri5\""));
+    if (!method) m->fail("\"rk4\" or \"dopri5\"");
+    c.integrator.method = *method;
   }
   if (auto h = n.optional("time_step_s"))
     c.integrator.time_step_s =
@@ -159,7 +159,7 @@ void read_integrator(const JsonValue& value, SimulationCase& c) {
   for (const char* key : {"relative_tolerance", "absolute_tolerance", "max_step_s"}) {
     const auto v = n.optional(key);
     if (!v) continue;
-    if (c.integrator.method != "dopri5")
+    if (c.integrator.method != Integrator::kDopri5)
       v->fail("no \"" + std::string(key) + "\" with the fixed-step method rk4");
     const double x = v->positive(std::string("a positive ") +
                                  (std::string(key) == "max_step_s" ? "step in s" : "tolerance"));

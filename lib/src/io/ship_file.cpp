@@ -395,6 +395,12 @@ DisselHullOptions read_dissel_hull(const Object& o) {
   return d;
 }
 
+// A model choice by its name (core/model_choices.h); `v` has passed its choice() check.
+template <class E>
+E choice_of(const std::string& name) {
+  return *enum_from_name<E>(name);
+}
+
 HullForceSpec read_hull_forces(const Object& o) {
   HullForceSpec h;
   if (auto v = o.optional("model")) h.model = v->choice({"mmg", "none", "dissel"});
@@ -410,21 +416,23 @@ HullForceSpec read_hull_forces(const Object& o) {
 
 RudderModelSpec read_rudder_model(const Object& o) {
   RudderModelSpec r;
-  if (auto v = o.optional("model")) r.model = v->choice({"blocking", "low_aspect_lift", "mmg"});
-  const bool mmg = r.model == "mmg";
+  if (auto v = o.optional("model")) r.model = choice_of<RudderModel>(v->choice({"blocking", "low_aspect_lift", "mmg"}));
+  const bool mmg = r.model == RudderModel::kMmg;
   // The MMG rudder has its own inflow model (epsilon, kappa and the propeller wash).
   refuse_without(o, "inflow", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
-  if (auto v = o.optional("inflow")) r.inflow = v->choice({"slipstream", "actuator_disk"});
-  refuse_without(o, "actuator_disk_kappa", !mmg && r.inflow == "actuator_disk",
+  if (auto v = o.optional("inflow")) r.inflow = choice_of<RudderInflow>(v->choice({"slipstream", "actuator_disk"}));
+  refuse_without(o, "actuator_disk_kappa", !mmg && r.inflow == RudderInflow::kActuatorDisk,
                  "\"inflow\": \"actuator_disk\"");
   if (auto v = o.optional("actuator_disk_kappa")) {
     r.actuator_disk_kappa = v->from_up_to(
         0.0, 1.0, true, "a share in [0, 1] of the far-wake velocity increase at the rudder");
   }
   refuse_without(o, "inflow_angle", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
-  if (auto v = o.optional("inflow_angle")) r.inflow_angle = v->choice({"geometric", "hull_flow"});
-  refuse_without(o, "normal_force_slope", r.model == "blocking", "\"model\": \"blocking\"");
-  if (auto v = o.optional("normal_force_slope")) r.normal_force_slope = v->choice({"flat_plate", "aspect_ratio"});
+  if (auto v = o.optional("inflow_angle"))
+    r.inflow_angle = choice_of<RudderInflowAngle>(v->choice({"geometric", "hull_flow"}));
+  refuse_without(o, "normal_force_slope", r.model == RudderModel::kBlocking, "\"model\": \"blocking\"");
+  if (auto v = o.optional("normal_force_slope"))
+    r.normal_force_slope = choice_of<NormalForceSlope>(v->choice({"flat_plate", "aspect_ratio"}));
   refuse_without(o, "hull_interaction", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\" (MMG's has its own)");
   if (auto v = o.optional("hull_interaction")) {
     const Object h = v->object({"t_r", "a_h", "x_h_nd"});
@@ -489,8 +497,8 @@ VerticalDampingSpec read_vertical_damping(const Object& o) {
 
 HydrostaticsSpec read_hydrostatics(const Object& o) {
   HydrostaticsSpec h;
-  if (auto v = o.optional("model")) h.model = v->choice({"mesh", "linear"});
-  const bool linear = h.model == "linear";
+  if (auto v = o.optional("model")) h.model = choice_of<HydrostaticsModel>(v->choice({"mesh", "linear"}));
+  const bool linear = h.model == HydrostaticsModel::kLinear;
   struct Declared {
     const char* key;
     double HydrostaticsSpec::*field;
@@ -554,11 +562,12 @@ ForcesSpec read_forces(const Object& o) {
         v->object({"model", "gm_transverse_m", "gm_longitudinal_m", "waterplane_area_m2"}));
   }
   // Computed from the hull mesh, so by default where there is one.
-  f.radiation_damping.model = f.hydrostatics.model == "mesh" ? "froude_krylov" : "none";
+  f.radiation_damping.model = f.hydrostatics.model == HydrostaticsModel::kMesh ? RadiationDampingModel::kFroudeKrylov
+                                                                                : RadiationDampingModel::kNone;
   if (auto v = o.optional("radiation_damping")) {
     const Object r = v->object({"model"});
-    f.radiation_damping.model = r["model"].choice({"froude_krylov", "none"});
-    if (f.radiation_damping.model != "none" && f.hydrostatics.model != "mesh")
+    f.radiation_damping.model = choice_of<RadiationDampingModel>(r["model"].choice({"froude_krylov", "none"}));
+    if (f.radiation_damping.model != RadiationDampingModel::kNone && f.hydrostatics.model != HydrostaticsModel::kMesh)
       r["model"].fail("\"none\" with linear hydrostatics (froude_krylov is computed from the hull mesh)");
   }
   if (auto v = o.optional("added_mass")) {
@@ -584,16 +593,16 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
                            {"cross_flow_drag", d.cross_flow_drag}};
     if (d.lift) j["hull"]["dissel"]["lift_fraction"] = d.lift_fraction;
   }
-  Out& rudder = j["rudder"] = {{"model", f.rudder.model}};
-  if (f.rudder.model == "mmg") {
+  Out& rudder = j["rudder"] = {{"model", name_of(f.rudder.model)}};
+  if (f.rudder.model == RudderModel::kMmg) {
     rudder["mmg"] = coefficients_json(f.rudder.mmg, kMmgRudder);
   } else {
-    rudder["inflow"] = f.rudder.inflow;
-    if (f.rudder.inflow == "actuator_disk") {
+    rudder["inflow"] = name_of(f.rudder.inflow);
+    if (f.rudder.inflow == RudderInflow::kActuatorDisk) {
       rudder["actuator_disk_kappa"] = f.rudder.actuator_disk_kappa;
     }
-    if (f.rudder.model == "blocking") rudder["normal_force_slope"] = f.rudder.normal_force_slope;
-    rudder["inflow_angle"] = f.rudder.inflow_angle;
+    if (f.rudder.model == RudderModel::kBlocking) rudder["normal_force_slope"] = name_of(f.rudder.normal_force_slope);
+    rudder["inflow_angle"] = name_of(f.rudder.inflow_angle);
     if (f.rudder.hull_interaction.declared()) {
       const RudderModelSpec::HullInteraction& hi = f.rudder.hull_interaction;
       rudder["hull_interaction"] = {{"t_r", hi.t_r}, {"a_h", hi.a_h}, {"x_h_nd", hi.x_h_nd}};
@@ -614,10 +623,10 @@ nlohmann::ordered_json forces_json(const ForcesSpec& f) {
   if (r.turning_roll_moment) roll["turning_roll_lever_m"] = r.turning_roll_lever_m;
   j["vertical_damping"] = {{"heave_damping_ratio", f.vertical_damping.heave_damping_ratio},
                            {"pitch_damping_ratio", f.vertical_damping.pitch_damping_ratio}};
-  j["radiation_damping"] = {{"model", f.radiation_damping.model}};
+  j["radiation_damping"] = {{"model", name_of(f.radiation_damping.model)}};
   const HydrostaticsSpec& h = f.hydrostatics;
-  Out& hydro = j["hydrostatics"] = {{"model", h.model}};
-  if (h.model == "linear") {
+  Out& hydro = j["hydrostatics"] = {{"model", name_of(h.model)}};
+  if (h.model == HydrostaticsModel::kLinear) {
     hydro["gm_transverse_m"] = h.gm_transverse_m;
     hydro["gm_longitudinal_m"] = h.gm_longitudinal_m;
     hydro["waterplane_area_m2"] = h.waterplane_area_m2;
@@ -711,7 +720,7 @@ Ship parse_ship_text(std::string_view text, const std::string& source,
   }
   if (auto v = o.optional("hull")) {
     ship.hull_source = read_hull(v->object({"stl", "offsets", "girth_points", "scale", "wigley"}), base_dir);
-  } else if (ship.forces.hydrostatics.model == "linear") {
+  } else if (ship.forces.hydrostatics.model == HydrostaticsModel::kLinear) {
     ship.hull_source = HullSource{};
     ship.hull_source.kind = HullSource::Kind::kNone;
   } else {

@@ -25,7 +25,7 @@ nlohmann::json simulation_result_json(const Ship& ship, const ManoeuvreSetup& se
           {"approach_speed_m_s", setup.approach_speed_m_s},
           {"propeller_rps", run.propeller_rps},
           {"propeller_rps_solved", run.propeller_rps_solved},
-          {"integrator", setup.integrator.method},
+          {"integrator", name_of(setup.integrator.method)},
           {"duration_s", last.time_s},
           {"samples", run.result.records.size()},
           {"steps", run.result.steps},
@@ -96,7 +96,7 @@ void check_rudder_order(const Ship& ship, double order_deg, const std::string& s
 
 void apply_tolerance(IntegratorOptions& integrator, double tolerance, const std::string& source, const std::string& where,
                      const std::string& integrator_spelled, const std::string& dopri5_spelled) {
-  if (integrator.method != "dopri5")
+  if (integrator.method != Integrator::kDopri5)
     throw InputError(source, where, "the adaptive integrator (" + dopri5_spelled + ")", integrator_spelled);
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0))
     throw InputError(source, where, "a tolerance between 0 and 1", format_number(tolerance));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dissel/core/model_choices.h"
 #include "dissel/geometry/mesh.h"
 
 namespace dissel {
@@ -141,21 +142,21 @@ struct RudderModelSpec {
   // "blocking": the spec's rudder (A0' = A0 - A0e, [BK3]-[BK4], [10]-[12]);
   // "low_aspect_lift": the paper's empirical c_l = 5.7 alpha_deg pi/180;
   // "mmg": the MMG standard rudder model.
-  std::string model = "blocking";
+  RudderModel model = RudderModel::kBlocking;
   // Inflow to the rudder: "slipstream" (u_R = k_s u) or "actuator_disk" (momentum theory
   // from the propeller thrust loading).
-  std::string inflow = "slipstream";
+  RudderInflow inflow = RudderInflow::kSlipstream;
   double actuator_disk_kappa = 0.5;  // share of the far-wake velocity increase at the rudder
   // "blocking" only: the normal force's slope. "flat_plate": the spec's N = q A0' sin(alpha)
   // ([10], slope 1 per rad); "aspect_ratio": N = q A0' C_N sin(alpha) with C_N the lift
   // slope of a wing of the blade's geometric aspect ratio (Helmbold's lifting-surface formula).
-  std::string normal_force_slope = "flat_plate";
+  NormalForceSlope normal_force_slope = NormalForceSlope::kFlatPlate;
   // "blocking" and "low_aspect_lift": the lateral inflow at the blade. "geometric": the
   // blade's own lateral velocity through the water (the spec's beta_R); "hull_flow": that
   // less the lateral velocity of the flow leaving the potential-flow hull's stern profile at
   // the blade's depth (Kutta: along the centreplane), times the lift fraction (the hull's
   // flow straightening, computed; needs forces.hull.model "dissel" with lift).
-  std::string inflow_angle = "geometric";
+  RudderInflowAngle inflow_angle = RudderInflowAngle::kGeometric;
   // "blocking" and "low_aspect_lift": the hull's part in the rudder force, which neither the
   // potential-flow hull (its flow has no rudder in it) nor the blade computes, declared as
   // MMG measures it in captive tests with and without the rudder (MmgRudderConstants'
@@ -192,7 +193,7 @@ struct RollDampingSpec {
 struct HydrostaticsSpec {
   // "mesh": body-exact restoring from the clipped hull mesh on every step;
   // "linear": restoring from declared GM and waterplane area (ships without a hull mesh).
-  std::string model = "mesh";
+  HydrostaticsModel model = HydrostaticsModel::kMesh;
   double gm_transverse_m = 0.0, gm_longitudinal_m = 0.0, waterplane_area_m2 = 0.0;
 };
 
@@ -215,7 +216,7 @@ struct VerticalDampingSpec {
 // Froude-Krylov exciting force) or "none". Default: "froude_krylov" for a ship with a hull mesh
 // and body-exact hydrostatics, "none" for one without (docs/radiation-damping.md).
 struct RadiationDampingSpec {
-  std::string model = "froude_krylov";
+  RadiationDampingModel model = RadiationDampingModel::kFroudeKrylov;
 };
 
 struct ForcesSpec {

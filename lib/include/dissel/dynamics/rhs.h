@@ -86,7 +86,7 @@ Wrench<T> hydrostatic_wrench(const SimulationModel& model, const StateVector<T>&
                              const Matrix3<T>& rotation, RhsWorkspace<T>& ws, T* volume_out) {
   const Ship& ship = model.ship;
   const double g = ship.water.gravity_m_s2, rho = ship.water.density_kg_m3;
-  if (ship.forces.hydrostatics.model == "linear") {
+  if (ship.forces.hydrostatics.model == HydrostaticsModel::kLinear) {
     const Vector3<T> down_in_ship = rotation.transpose() * Vector3<T>(T(0.0), T(0.0), T(-1.0));
     Wrench<T> w;
     const HydrostaticsSpec& h = ship.forces.hydrostatics;

@@ -16,7 +16,7 @@
 namespace dissel {
 
 struct IntegratorOptions {
-  std::string method = "rk4";  // "rk4" (fixed step) | "dopri5" (adaptive)
+  Integrator method = Integrator::kRk4;  // fixed step, or adaptive (core/model_choices.h)
   double time_step_s = 0.1;    // rk4 step; dopri5 initial step
   double relative_tolerance = 1e-6, absolute_tolerance = 1e-6;  // dopri5
   double max_step_s = 1.0;     // dopri5

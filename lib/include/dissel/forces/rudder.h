@@ -38,7 +38,7 @@ T blocking_width(const std::array<T, N>& c, int terms, const T& theta, const T& 
 // 1 for the spec's flat plate ([10]), Helmbold's lifting-surface slope of the blade's
 // geometric aspect ratio for "aspect_ratio" (a rudder of aspect ratio 2.2 has 2.78).
 inline double rudder_normal_force_slope(const RudderModelSpec& spec, const Rudder& rudder) {
-  if (spec.normal_force_slope != "aspect_ratio") return 1.0;
+  if (spec.normal_force_slope != NormalForceSlope::kAspectRatio) return 1.0;
   const double a = rudder.span_m * rudder.span_m / rudder.area_m2;
   return 2.0 * M_PI * a / (2.0 + std::sqrt(a * a + 4.0));
 }
@@ -74,7 +74,7 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     const bool has_prop = ip < prop.thrust_loading.size();
     const T loading = has_prop ? prop.thrust_loading[ip] : T(0.0);
     Vector3<T> f = Vector3<T>::Zero();
-    if (spec.model == "mmg") {
+    if (spec.model == RudderModel::kMmg) {
       const MmgRudderConstants& c = spec.mmg;
       const T u = k.velocity.x();
       const T v_mid = k.velocity.y() + k.angular_velocity.z() * T(midship_from_cog);
@@ -104,7 +104,7 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     }
     // Inflow: slipstream factor [spec 5] or actuator-disk momentum theory.
     T u_r;
-    if (spec.inflow == "actuator_disk" && has_prop) {
+    if (spec.inflow == RudderInflow::kActuatorDisk && has_prop) {
       // Momentum theory: the race, u_a (1 + kappa (sqrt(1 + C_T) - 1)), covers the part
       // eta = D / span of the blade (all of it for a blade no taller than the disk); the rest
       // sees u_a. The normal force goes with u^2 over the span: u_R^2 = eta u_race^2 +
@@ -133,7 +133,7 @@ RudderOutput<T> rudder_forces(const Ship& ship, const Eigen::Vector3d& cog_hull_
     const T alpha = delta - beta_r;
     const T dynamic_pressure = T(0.5 * rho) * (u_r * u_r + v_r * v_r);
     T area = T(rudder.area_m2);
-    if (spec.model == "low_aspect_lift") {
+    if (spec.model == RudderModel::kLowAspectLift) {
       // Spec section 5: c_l = 5.7 theta_attack pi/180 (theta in degrees), lift normal to the
       // inflow. With it, the induced drag of lifting-line theory, c_di = c_l^2 / (pi AR) with
       // the blade's geometric aspect ratio AR = span^2 / area (elliptic loading), along the

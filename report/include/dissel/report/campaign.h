@@ -11,13 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "dissel/core/model_choices.h"
+
 namespace dissel::report {
 
 // The integration settings every free-running run uses (campaign key "settings").
 struct ReportSettings {
   double time_step_s = 0.5;
   double output_interval_s = 1.0;
-  std::string integrator = "rk4";
+  Integrator integrator = Integrator::kRk4;
   double approach_time_s = 10.0;
   int threads = 0;  // for the calibration's cases: 0 = every core
 };
