@@ -35,6 +35,8 @@ struct RhsWorkspace {
   const TriangleMesh* hull_tables_mesh = nullptr;
   // The reference path, for scalars other than double and ceres::Jet<double, N>.
   SubmergedWorkspace<T> submerged;
+  // The potential-flow hull's scratch space (forces/dissel_hull.h).
+  DisselHullWorkspace<T> dissel_hull;
 };
 
 // The tables for `model` held by `ws`, fetched again when the model's hull is not theirs.
@@ -137,7 +139,7 @@ StateVector<T> state_derivative(const SimulationModel& model, const ModelParamet
   T volume = T(0.0);
   const Wrench<T> hydrostatic = hydrostatic_wrench(model, x, k.rotation, ws, &volume);
   const HullContext context{ship, model.cog_hull_m};
-  const Wrench<T> hull = evaluate_hull(model.hull_model, context, k, params);
+  const Wrench<T> hull = evaluate_hull(model.hull_model, context, k, params, &ws.dissel_hull);
   const PropellerOutput<T> prop = propeller_forces(ship, model.cog_hull_m, k, commands.propeller_rps);
   const RudderOutput<T> rudder = rudder_forces(ship, model.cog_hull_m, params, k, delta, prop,
                                                model.rudder_trailing_edge_x_m.empty() ? nullptr : &model.rudder_trailing_edge_x_m);

@@ -182,6 +182,14 @@ struct DisselHullBreakdown {
   T wetted_area_m2 = T(0.0), effect_area_m2 = T(0.0);
 };
 
+// The caller's scratch space for the reference pressure integration (the instantaneous height
+// of every hull vertex), so that a call allocates nothing once it has grown: the right-hand
+// side's workspace holds one (dynamics/rhs.h). Without one, each call makes its own.
+template <typename T>
+struct DisselHullWorkspace {
+  std::vector<T> vertex_height;
+};
+
 struct DisselHullModel {
   static constexpr const char* kName = "dissel";
   std::shared_ptr<const DisselHullData> data;
@@ -201,7 +209,8 @@ struct DisselHullModel {
   Wrench<T> evaluate_detailed(const KinematicState<T>& k, const ModelParameters<T>& params,
                               DisselHullBreakdown<T>* breakdown = nullptr,
                               std::vector<double>* pressure_pa = nullptr,
-                              PressurePath path = PressurePath::kFast) const;
+                              PressurePath path = PressurePath::kFast,
+                              DisselHullWorkspace<T>* workspace = nullptr) const;
 
   // The same with the straightforward full loop (the reference of the fast path).
   template <typename T>
@@ -285,7 +294,7 @@ struct StripSetup {
 // Bernoulli on each wetted piece, all in T.
 template <typename T>
 void integrate_pressure_reference(const DisselHullData& d, const KinematicState<T>& k, const StripSetup<T>& s,
-                                  PressureSums<T>& out, std::vector<double>* pressure_pa) {
+                                  PressureSums<T>& out, std::vector<double>* pressure_pa, std::vector<T>& height) {
   const TriangleMesh& mesh = d.hull;
   const double rho = d.density_kg_m3;
   const Matrix3<T>& R = k.rotation;
@@ -297,7 +306,6 @@ void integrate_pressure_reference(const DisselHullData& d, const KinematicState<
   nu << k.velocity, k.angular_velocity;
   const bool blocking = s.blocking;
 
-  thread_local std::vector<T> height;
   height.resize(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     height[i] = up.dot(mesh.vertices[i].cast<T>() - cog) + z_cog;
@@ -828,7 +836,8 @@ void integrate_pressure_fast(const DisselHullData& d, const KinematicState<T>& k
 template <typename T>
 Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const ModelParameters<T>& params,
                                              DisselHullBreakdown<T>* breakdown,
-                                             std::vector<double>* pressure_pa, PressurePath path) const {
+                                             std::vector<double>* pressure_pa, PressurePath path,
+                                             DisselHullWorkspace<T>* workspace) const {
   using std::abs;
   using std::atan2;
   using std::sqrt;
@@ -859,13 +868,15 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
   const T& kutta = params.hull_lift_fraction;
   const detail::StripSetup<T> strip{width_drift, width_roll, leeward, heeled_down, blocking, kutta};
   detail::PressureSums<T> sums;
+  DisselHullWorkspace<T> own;
+  std::vector<T>& height = (workspace ? *workspace : own).vertex_height;
   if constexpr (detail::kHasFastPath<T>) {
     if (path == PressurePath::kFast && !pressure_pa && d.fast.ready)
       detail::integrate_pressure_fast(d, k, strip, sums);
     else
-      detail::integrate_pressure_reference(d, k, strip, sums, pressure_pa);
+      detail::integrate_pressure_reference(d, k, strip, sums, pressure_pa, height);
   } else {
-    detail::integrate_pressure_reference(d, k, strip, sums, pressure_pa);
+    detail::integrate_pressure_reference(d, k, strip, sums, pressure_pa, height);
   }
   const Wrench<T>& pressure = sums.pressure;
   const Wrench<T>& blocked = sums.blocked;
@@ -954,7 +965,7 @@ Wrench<T> DisselHullModel::evaluate_detailed(const KinematicState<T>& k, const M
 #define DISSEL_HULL_INSTANCES(PREFIX, T)                                                       \
   PREFIX template Wrench<T> DisselHullModel::evaluate_detailed<T>(                             \
       const KinematicState<T>&, const ModelParameters<T>&, DisselHullBreakdown<T>*,            \
-      std::vector<double>*, DisselHullModel::PressurePath) const;
+      std::vector<double>*, DisselHullModel::PressurePath, DisselHullWorkspace<T>*) const;
 DISSEL_HULL_INSTANCES(extern, double)
 DISSEL_HULL_INSTANCES(extern, Jet13)
 

@@ -109,11 +109,11 @@ HullModel make_hull_model(const Ship& ship, const Eigen::Vector3d& cog_hull_m, c
 
 template <typename T>
 Wrench<T> evaluate_hull(const HullModel& model, const HullContext& context, const KinematicState<T>& k,
-                        const ModelParameters<T>& params) {
+                        const ModelParameters<T>& params, DisselHullWorkspace<T>* workspace = nullptr) {
   return std::visit(
       [&](const auto& m) {
         if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DisselHullModel>) {
-          return m.evaluate_detailed(k, params);
+          return m.template evaluate_detailed<T>(k, params, nullptr, nullptr, DisselHullModel::PressurePath::kFast, workspace);
         } else {
           return m.evaluate(context, k, params);
         }
