@@ -18,10 +18,8 @@
 #include "commands.h"
 #include "dissel/core/error.h"
 #include "dissel/core/units.h"
+#include "dissel/dynamics/hull_at_rest.h"
 #include "dissel/dynamics/model.h"
-#include "dissel/forces/dissel_hull.h"
-#include "dissel/hydro/double_body.h"
-#include "dissel/hydro/double_body_cache.h"
 #include "dissel/hydro/kelvin.h"
 #include "dissel/hydro/panel_method.h"
 #include "dissel/io/atomic_file.h"
@@ -93,12 +91,7 @@ void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
       if (ends_with(*input, ".json")) {
         const Ship ship = load_ship(*input);
         if (density == 0.0) density = ship.water.density_kg_m3;
-        if (ship.hull.triangles.empty())
-          throw InputError(ship.source_file, "/hull", "a hull mesh for the added mass", "no hull");
-        Ship plain = ship;
-        plain.forces.hull.model = "none";  // only the rest condition is needed
-        const SimulationModel model = build_simulation_model(plain);
-        const DoubleBody body = solve_double_body_cached(ship.hull, rest_placement(model), Eigen::Vector3d::Zero(), density);
+        const DoubleBody body = rest_double_body(ship, density);
         a = body.added_mass;
         panels = int(body.panels.size());
         what = "double body at the rest waterline (rigid free surface), wetted hull";
@@ -164,40 +157,26 @@ void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
       if (!std::isfinite(*yaw_rate))
         throw InputError("command line", "--yaw-rate-deg-s", "a finite yaw rate", format_number(*yaw_rate));
       const Ship ship = load_ship(*ship_path);
-      if (ship.forces.hull.model != "dissel")
-        throw InputError(ship.source_file, "/forces/hull/model", "\"dissel\" (the pressure comes from the potential-flow hull model)",
-                         "'" + ship.forces.hull.model + "'");
       const SimulationModel model = build_simulation_model(ship);
-      const DisselHullModel& hull = std::get<DisselHullModel>(model.hull_model);
-      const double u_total = *speed_kn * kKnot, beta = *drift_deg * kDeg;
+      const double u_total = *speed_kn * kKnot;
+      const SteadyHullPressure field = steady_hull_pressure(model, u_total, *drift_deg * kDeg, *yaw_rate * kDeg);
+      const Wrench<double>& w = field.wrench;
       const Placement<double> rest = rest_placement(model);
-      KinematicState<double> k;
-      k.velocity = Eigen::Vector3d(u_total * std::cos(beta), u_total * std::sin(beta), 0.0);
-      k.angular_velocity = Eigen::Vector3d(0.0, 0.0, *yaw_rate * kDeg);
-      k.rotation = rest.rotation;
-      k.cog_earth = rest.to_earth(model.cog_hull_m);
-      k.roll = model.rest_heel_rad;
-      k.speed = u_total;
-      std::vector<double> pressure;
-      DisselHullBreakdown<double> bd;
-      const Wrench<double> w = hull.evaluate_detailed(k, model.parameters, &bd, &pressure);
 
       std::filesystem::create_directories(*out_dir);
       const std::filesystem::path dir(*out_dir);
-      const double q = 0.5 * ship.water.density_kg_m3 * u_total * u_total;
       VtkSurface surface;
       surface.points_m = ship.hull.vertices;
       surface.triangles = ship.hull.triangles;
-      std::vector<double> cp(pressure.size()), wet(pressure.size());
+      std::vector<double> wet(field.pressure_pa.size());
       std::vector<std::array<double, 4>> points;
-      for (std::size_t t = 0; t < pressure.size(); ++t) {
-        cp[t] = pressure[t] / q;
-        const auto& tri = ship.hull.triangles[t];
-        const Eigen::Vector3d c = (ship.hull.vertices[tri[0]] + ship.hull.vertices[tri[1]] + ship.hull.vertices[tri[2]]) / 3.0;
-        wet[t] = rest.to_earth(c).z() < 0.0 ? 1.0 : 0.0;
-        if (wet[t] > 0.0) points.push_back({c.x(), c.y(), c.z(), cp[t]});
+      for (std::size_t t = 0; t < wet.size(); ++t) {
+        wet[t] = field.wetted_at_rest[t] ? 1.0 : 0.0;
+        const Eigen::Vector3d& c = field.centroid_hull_m[t];
+        if (field.wetted_at_rest[t]) points.push_back({c.x(), c.y(), c.z(), field.pressure_coefficient[t]});
       }
-      surface.cell_scalars = {{"pressure_pa", pressure}, {"pressure_coefficient", cp}, {"wetted_at_rest", wet}};
+      surface.cell_scalars = {{"pressure_pa", field.pressure_pa}, {"pressure_coefficient", field.pressure_coefficient},
+                              {"wetted_at_rest", wet}};
       write_vtk_surface((dir / "hull_pressure.vtk").string(), surface, VtkFormat::kBinary,
                         "dissel hull pressure (dynamic, potential flow), hull frame m, Pa");
       const KelvinFlow flow{u_total, ship.water.gravity_m_s2, ship.water.density_kg_m3};
@@ -214,7 +193,7 @@ void register_hull_commands(CLI::App& app, std::vector<std::pair<CLI::App*, Acti
                             {"yaw_rate_deg_s", *yaw_rate},
                             {"hull_force_kN", {w.force.x() / 1e3, w.force.y() / 1e3, w.force.z() / 1e3}},
                             {"hull_moment_kNm", {w.moment.x() / 1e3, w.moment.y() / 1e3, w.moment.z() / 1e3}},
-                            {"wetted_area_m2", bd.wetted_area_m2},
+                            {"wetted_area_m2", field.wetted_area_m2},
                             {"files", {"hull_pressure.vtk", "waves.vtk"}},
                             {"png", png ? nlohmann::json("pressure.png") : nlohmann::json(nullptr)}};
         std::cout << j.dump(2) << "\n";
