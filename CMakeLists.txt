@@ -117,7 +117,7 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(calibration)
-add_subdirectory(report)
+add_subdirectory(reporting)
 if(DISSEL_BUILD_CLI)
   add_subdirectory(tools)
 endif()
@@ -143,7 +143,7 @@ install(TARGETS dissel dissel_calibration dissel_report dissel_warnings EXPORT d
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY lib/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY calibration/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY report/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY reporting/include/dissel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT disselTargets NAMESPACE dissel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dissel)
 configure_package_config_file(cmake/disselConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/disselConfig.cmake

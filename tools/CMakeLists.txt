@@ -9,7 +9,7 @@ if(DISSEL_PRECOMPILED_HEADERS)
                             [["dissel/dynamics/simulation.h"]] [["dissel/manoeuvres/manoeuvres.h"]])
 endif()
 
-# dissel --version (the report's reproducibility section has its own: report/CMakeLists.txt).
+# dissel --version (the report's reproducibility section has its own: reporting/CMakeLists.txt).
 target_compile_definitions(dissel_cli PRIVATE DISSEL_VERSION="${PROJECT_VERSION}")
 
 # dissel sweep's ranks (docs/sweep.md): only sweep_cmd.cpp includes mpi.h.

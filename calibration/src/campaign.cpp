@@ -1764,7 +1764,7 @@ nlohmann::json summary_json(const Campaign& c, const Problem& p, const FitResult
       auto it = m.find(k);
       return it == m.end() || it->second.second == 0 ? nlohmann::json(nullptr) : number_or_null(std::sqrt(it->second.first / it->second.second));
     };
-    rms[k] = {{"start", val(before)}, {"fit", val(after)}, {"left_out", left_out.count(k) ? left_out[k] : 0}};
+    rms[k] = {{"quantity", k}, {"start", val(before)}, {"fit", val(after)}, {"left_out", left_out.count(k) ? left_out[k] : 0}};
     rms_z[k] = {{"start", val(z_before)}, {"fit", val(z_after)}};
   }
   j["rms_error_pct"] = rms;

@@ -192,10 +192,10 @@ Chromium chromium(const fs::path& page, const fs::path& work, const std::string&
 }
 
 // Every number of the page is in report.json.
-void check_page_numbers(const fs::path& out, const Json& report) {
+void check_page_numbers(const fs::path& out, const Json& report, int at_least = 200) {
   const std::string html = read_text(out / "report.html");
   const int numbers = check_against_report(html, report, "report.html");
-  EXPECT_GT(numbers, 200);
+  EXPECT_GT(numbers, at_least);
   // No number on the page without its data-key (names that are not numbers are listed).
   std::string text = unkeyed_text(html);
   text = without_names(text);
@@ -571,6 +571,59 @@ TEST(ReportPageCheck, WrongNumbersAndUnkeyedNumbersAreCaught) {
   EXPECT_EQ(without_names(unkeyed_text("<style>p{margin:1em}</style><p>see MSC.137(76) <span data-key=\"/a\">1.7</span></p>"))
                 .find_first_of("0123456789"),
             std::string::npos);
+}
+
+// A calibration on a free-running time series (a twin: a 20/20 zigzag of the MMG KVLCC2 at
+// its f_alpha 2.747, fitted from a start of 2.0) gets a section that compares the measured
+// heading and track with one run over the whole series before and after the fit: the fit
+// must have moved the prediction onto the measurement, the page must show every number of
+// it with its key, and the rows and the figure must be in the folder.
+TEST(ReportTimeSeries, ShowsTheSeriesMeasuredAndPredictedBeforeAndAfterTheFit) {
+  const fs::path dir = fs::temp_directory_path() / ("dissel_report_series_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string ship = (fs::path(DISSEL_SOURCE_DIR) / "data/ships/kvlcc2-l7.json").string();
+  const Proc zigzag = shell("cd " + quoted(dir.string()) + " && " + quoted(DISSEL_CLI_PATH) + " zigzag " + quoted(ship) +
+                                " --speed-m-s 1.1725 --rudder-deg 20 --heading-deg 20 --duration-s 60 --integrator rk4 "
+                                "--time-step-s 0.05 --output-interval-s 0.5 --out zz",
+                            dir / "stderr.txt");
+  ASSERT_EQ(zigzag.exit_code, 0) << zigzag.err;
+  write_text(dir / "cal.json", R"({"ship": ")" + ship + R"(",
+    "ship_overrides": {"/forces/rudder/mmg/f_alpha": 2.0},
+    "constants": [{"name": "/forces/rudder/mmg/f_alpha", "lower": 1.5, "upper": 4.5, "start": 2.0}],
+    "data": [{"type": "time_series", "name": "twin 20/20", "file": "zz/timeseries.csv", "speed_m_s": 1.1725,
+              "time_step_s": 0.05, "output_interval_s": 0.5, "channels": {"heading_deg": 0.1, "x_m": 0.02, "y_m": 0.02}}],
+    "optimizer": {"global": "none", "local": "LN_BOBYQA", "local_evaluations": 60},
+    "statistics": {"interval_basis": "stated", "cross_validation": "none"}})");
+  write_text(dir / "campaign.json", R"({"name": "time-series report test", "calibration": "cal.json"})");
+  const Proc r = shell("cd " + quoted(dir.string()) + " && " + quoted(DISSEL_CLI_PATH) + " report campaign.json --out out",
+                       dir / "stderr.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json report = Json::parse(read_text(dir / "out" / "report.json"));
+  ASSERT_EQ(report["time_series"].size(), 1u);
+  const Json& s = report["time_series"][0];
+  EXPECT_EQ(s["data_set"], "twin 20/20");
+  EXPECT_EQ(s["before"]["status"], "completed");
+  ASSERT_TRUE(s["after"].is_object()) << s.dump(2);
+  EXPECT_EQ(s["after"]["status"], "completed");
+  // At the start (f_alpha 2.0 against 2.747) the zigzag's heading is off by degrees; fitted,
+  // the prediction is the twin's own to a tenth of a degree (against 6.2) and within 0.2 % of the
+  // 80 m run in position (the measured rudder is applied linearly between the 0.5 s rows,
+  // not as the steering gear moved it).
+  EXPECT_GT(s["before"]["rms_heading_error_deg"].get<double>(), 1.0);
+  EXPECT_LT(s["after"]["rms_heading_error_deg"].get<double>(), 0.3);  // 0.093 measured
+  EXPECT_LT(s["after"]["final_position_error_m"].get<double>(), 0.15);
+  EXPECT_LT(s["after"]["final_position_error_m"].get<double>(), 0.1 * s["before"]["final_position_error_m"].get<double>());
+  EXPECT_EQ(s["after"]["heading_samples"], s["rows"]);
+  EXPECT_NEAR(report["calibration"]["constants"][0]["value"].get<double>(), 2.747, 0.01);
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / s["plot"].get<std::string>()));
+  const std::string rows = read_text(dir / "out" / s["csv"].get<std::string>());
+  EXPECT_NE(rows.find("time_s,rudder_deg,x_m,y_m,heading_deg,before_x_m"), std::string::npos);
+  const std::string html = read_text(dir / "out" / "report.html");
+  EXPECT_NE(html.find("data-key=\"/time_series/0/after/rms_heading_error_deg\""), std::string::npos);
+  check_page_numbers(dir / "out", report, 10);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
 }
 
 // A bad campaign stops before anything runs: exit code 2, a message naming the file and the

@@ -1,5 +1,5 @@
 // Content keys for what the program stores on disk and reads back (the potential-flow hull's
-// precompute cache, hydro/double_body_cache.h; the cases of a sweep, report/sweep.h): a
+// precompute cache, hydro/double_body_cache.h; the cases of a sweep, dissel/report/sweep.h): a
 // fast 64-bit hash of bytes, and the identity of the program that holds this code, so that
 // what one build wrote is never taken for what another would compute.
 #pragma once

@@ -496,4 +496,48 @@ void plot_inverse(const std::string& title, const InversePlotData& d, const fs::
   run_gnuplot(s.str(), out);
 }
 
+void plot_series_fit(const std::string& title, const SeriesFitPlotData& d, const fs::path& out) {
+  std::ostringstream s;
+  s << header(out, 1500, 1100);
+  // One plot command of the series that have points (gnuplot refuses an empty data block).
+  struct Series {
+    std::string name;
+    const std::vector<double>& a;
+    const std::vector<double>& b;
+    std::string style;
+  };
+  auto plot = [&s](const std::vector<Series>& list) {
+    std::string cmd;
+    for (const Series& e : list) {
+      if (e.a.empty()) continue;
+      block(s, e.name, {e.a, e.b});
+      cmd += (cmd.empty() ? "plot " : ", ") + ("$" + e.name + " using 1:2 " + e.style);
+    }
+    s << (cmd.empty() ? "plot NaN notitle" : cmd) << "\n";
+  };
+  s << "set multiplot title '" << gp_text(title) << "'\n"
+    << "set size 1,0.32\nset origin 0,0.66\n"
+    << "set title 'heading: measured, and predicted from the first state under the measured rudder'\n"
+    << "set xlabel 'time (s)'\nset ylabel 'heading (deg, + to port)'\n";
+  // The measurement drawn last, as open circles, so that a prediction on it does not hide it.
+  plot({{"bh", d.before_time_s, d.before_heading_deg, "with lines dt 2 lw 2 lc rgb '#c00000' title 'predicted, constants at their start'"},
+        {"ah", d.after_time_s, d.after_heading_deg, "with lines lw 2 lc rgb '#1f4e79' title 'predicted, fitted constants'"},
+        {"heading", d.heading_time_s, d.heading_deg, "with points pt 6 ps 0.5 lc rgb '#333333' title 'measured'"}});
+  s << "set size 1,0.3\nset origin 0,0.35\nset title 'rudder: measured (+ to starboard), the input of both runs'\n"
+    << "set ylabel 'rudder (deg)'\n";
+  plot({{"rudder", d.time_s, d.rudder_deg, "with lines lw 1.5 lc rgb '#444444' title 'measured rudder'"}});
+  std::vector<double> all_x = d.track_x_m, all_y = d.track_y_m;
+  all_x.insert(all_x.end(), d.after_x_m.begin(), d.after_x_m.end());
+  all_y.insert(all_y.end(), d.after_y_m.begin(), d.after_y_m.end());
+  const auto [size_cmd, to_scale] = track_aspect(all_x, all_y);
+  s << "set size 1,0.34\nset origin 0,0\nset title 'track" << (to_scale ? "" : " (axes not to scale)") << "'\n"
+    << size_cmd << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n";
+  if (d.track_x_m.empty()) s << "set label 1 'no measured track (x_m, y_m)' at graph 0.5,0.5 center\n";
+  plot({{"bt", d.before_x_m, d.before_y_m, "with lines dt 2 lw 2 lc rgb '#c00000' title 'constants at their start'"},
+        {"at", d.after_x_m, d.after_y_m, "with lines lw 2 lc rgb '#1f4e79' title 'fitted constants'"},
+        {"track", d.track_x_m, d.track_y_m, "with points pt 6 ps 0.5 lc rgb '#333333' title 'measured'"}});
+  s << "unset multiplot\n";
+  run_gnuplot(s.str(), out);
+}
+
 }  // namespace dissel::report

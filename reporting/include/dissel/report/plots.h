@@ -93,4 +93,17 @@ struct InversePlotData {
 };
 void plot_inverse(const std::string& title, const InversePlotData& d, const std::filesystem::path& out);
 
+// A calibration's time series (a free-running data set): the measured heading, rudder and
+// track against the runs predicted from the series' first state under the measured rudder,
+// with the constants at their start ("before") and fitted ("after"; empty without a usable
+// fit). Each series is (time or x, value or y) pairs, finite values only.
+struct SeriesFitPlotData {
+  std::vector<double> time_s, rudder_deg;                     // measured rudder
+  std::vector<double> heading_time_s, heading_deg;            // measured heading
+  std::vector<double> track_x_m, track_y_m;                   // measured track
+  std::vector<double> before_time_s, before_heading_deg, before_x_m, before_y_m;
+  std::vector<double> after_time_s, after_heading_deg, after_x_m, after_y_m;
+};
+void plot_series_fit(const std::string& title, const SeriesFitPlotData& d, const std::filesystem::path& out);
+
 }  // namespace dissel::report

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -701,6 +702,134 @@ InverseInput inverse_input(const ReportInverse& c, const SimulationModel& model,
   return in;
 }
 
+// ---- a calibration's time series: measured against one prediction over the whole series
+
+// A run over the whole series from its first row's state under the measured rudder, read
+// at the series' rows (NaN past the end of a run that diverged), and its errors against the
+// measured heading and position.
+struct SeriesPrediction {
+  Json json;
+  std::vector<double> x_m, y_m, heading_deg;
+};
+
+SeriesPrediction predict_series(const calibration::CaseSpec& cs, const SimulationModel& model) {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  SeriesPrediction p;
+  const ManoeuvreRun run = run_rudder_history(model, model.parameters, cs.setup, cs.history_time_s, cs.history_rudder_rad);
+  std::vector<double> t, x, y, h;
+  for (const SimulationRecord& r : run.result.records) {
+    t.push_back(r.time_s);
+    x.push_back(r.state(kX));
+    y.push_back(r.state(kY));
+    h.push_back(r.state(kYaw) / kDeg);
+  }
+  double heading_sq = 0, heading_max = 0, position_sq = 0, final_position = kNan;
+  int headings = 0, positions = 0;
+  for (std::size_t i = 0; i < cs.history_time_s.size(); ++i) {
+    const double ti = cs.history_time_s[i];
+    const bool reached = t.size() >= 2 && ti <= t.back() + 1e-9;
+    p.x_m.push_back(reached ? cs.x0_m + interpolate_held(t, x, ti) : kNan);
+    p.y_m.push_back(reached ? cs.y0_m + interpolate_held(t, y, ti) : kNan);
+    p.heading_deg.push_back(reached ? interpolate_held(t, h, ti) : kNan);
+    if (!reached) continue;
+    if (!cs.track.heading_rad.empty() && std::isfinite(cs.track.heading_rad[i])) {
+      // The measured heading may be wrapped (to +-180 deg): the error is taken modulo 360 deg.
+      const double e = std::remainder(p.heading_deg[i] - cs.track.heading_rad[i] / kDeg, 360.0);
+      heading_sq += e * e;
+      heading_max = std::max(heading_max, std::abs(e));
+      ++headings;
+    }
+    if (!cs.track.x_m.empty() && !cs.track.y_m.empty() && std::isfinite(cs.track.x_m[i]) && std::isfinite(cs.track.y_m[i])) {
+      final_position = std::hypot(p.x_m[i] - cs.track.x_m[i], p.y_m[i] - cs.track.y_m[i]);
+      position_sq += final_position * final_position;
+      ++positions;
+    }
+  }
+  p.json = {{"status", run.result.completed ? "completed" : "diverged"},
+            {"message", run.result.message},
+            {"heading_samples", headings},
+            {"rms_heading_error_deg", headings ? Json(std::sqrt(heading_sq / headings)) : Json(nullptr)},
+            {"max_heading_error_deg", headings ? Json(heading_max) : Json(nullptr)},
+            {"position_samples", positions},
+            {"rms_position_error_m", positions ? Json(std::sqrt(position_sq / positions)) : Json(nullptr)},
+            {"final_position_error_m", positions ? Json(final_position) : Json(nullptr)}};
+  return p;
+}
+
+// The measured values and a prediction as plot series, finite values only.
+void finite_pairs(const std::vector<double>& a, const std::vector<double>& b, std::vector<double>& out_a,
+                  std::vector<double>& out_b, double scale_b = 1.0) {
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) out_a.push_back(a[i]), out_b.push_back(b[i] * scale_b);
+}
+
+// The heading unwrapped (a measured heading wrapped to +-180 deg drawn as one curve) [deg].
+std::vector<double> unwrapped_deg(const std::vector<double>& rad) {
+  std::vector<double> out;
+  double offset = 0, last = std::numeric_limits<double>::quiet_NaN();
+  for (double v : rad) {
+    double d = v / kDeg;
+    if (std::isfinite(d) && std::isfinite(last)) offset -= 360.0 * std::round((d + offset - last) / 360.0);
+    out.push_back(std::isfinite(d) ? d + offset : d);
+    if (std::isfinite(d)) last = d + offset;
+  }
+  return out;
+}
+
+Json run_series(const calibration::CaseSpec& cs, std::size_t index, const SimulationModel& before,
+                const SimulationModel* after, const fs::path& staging) {
+  const SeriesPrediction b = predict_series(cs, before);
+  std::optional<SeriesPrediction> a;
+  if (after) a = predict_series(cs, *after);
+  const std::string id = "series-" + std::to_string(index);
+  // The CSV of the comparison, one row per row of the series.
+  std::ostringstream csv;
+  csv << "# dissel report: time series " << cs.dataset << " (" << cs.file << "), measured and predicted from the first "
+      << "row's state under the measured rudder; heading positive to port, rudder positive to starboard\n"
+      << "time_s,rudder_deg,x_m,y_m,heading_deg,before_x_m,before_y_m,before_heading_deg,after_x_m,after_y_m,after_heading_deg\n";
+  auto cell = [](const std::vector<double>& v, std::size_t i) {
+    return i < v.size() && std::isfinite(v[i]) ? csv_number(v[i]) : std::string();
+  };
+  const std::vector<double> rudder_deg = [&] {
+    std::vector<double> r;
+    for (double v : cs.history_rudder_rad) r.push_back(v / kDeg);
+    return r;
+  }();
+  const std::vector<double> heading_deg = unwrapped_deg(cs.track.heading_rad);
+  for (std::size_t i = 0; i < cs.history_time_s.size(); ++i) {
+    csv << csv_number(cs.history_time_s[i]) << "," << cell(rudder_deg, i) << "," << cell(cs.track.x_m, i) << ","
+        << cell(cs.track.y_m, i) << "," << cell(heading_deg, i) << "," << cell(b.x_m, i) << "," << cell(b.y_m, i) << ","
+        << cell(b.heading_deg, i);
+    if (a) csv << "," << cell(a->x_m, i) << "," << cell(a->y_m, i) << "," << cell(a->heading_deg, i) << "\n";
+    else csv << ",,,\n";
+  }
+  write_file_atomic((staging / "timeseries" / (id + ".csv")).string(), csv.str());
+  SeriesFitPlotData d;
+  d.time_s = cs.history_time_s;
+  d.rudder_deg = rudder_deg;
+  finite_pairs(cs.history_time_s, heading_deg, d.heading_time_s, d.heading_deg);
+  finite_pairs(cs.track.x_m, cs.track.y_m, d.track_x_m, d.track_y_m);
+  finite_pairs(cs.history_time_s, b.heading_deg, d.before_time_s, d.before_heading_deg);
+  finite_pairs(b.x_m, b.y_m, d.before_x_m, d.before_y_m);
+  if (a) {
+    finite_pairs(cs.history_time_s, a->heading_deg, d.after_time_s, d.after_heading_deg);
+    finite_pairs(a->x_m, a->y_m, d.after_x_m, d.after_y_m);
+  }
+  const std::string plot = "plots/" + id + ".png";
+  plot_series_fit("time series " + cs.dataset, d, staging / plot);
+  return {{"data_set", cs.dataset},
+          {"file", cs.file},
+          {"rows", cs.history_time_s.size()},
+          {"duration_s", cs.history_time_s.back()},
+          {"start", "the first row's position and heading, the velocities from its u_m_s, v_m_s and yaw_rate_deg_s where "
+                    "the file has them (else the straight approach at the data set's speed); the measured rudder angle "
+                    "applied as it is; one run over the whole series"},
+          {"before", b.json},
+          {"after", a ? a->json : Json(nullptr)},
+          {"plot", plot},
+          {"csv", "timeseries/" + id + ".csv"}};
+}
+
 Json run_inverse(const ReportInverse& c, const InverseInput& in, const SimulationModel& model, const fs::path& staging) {
   InverseOptions io;
   io.method = c.method == "quasi-steady" ? InverseOptions::Method::kQuasiSteady : InverseOptions::Method::kLeastSquares;
@@ -1044,7 +1173,12 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
     if (inv.synthetic) check_rudder_order(base_ship, inv.synthetic_rudder_deg, c.source, inv.pointer + "/synthetic/rudder_deg");
     if (inv.initial_rudder_deg) check_rudder_order(base_ship, *inv.initial_rudder_deg, c.source, inv.pointer + "/initial_rudder_deg");
   }
-  const int total = (cal ? 1 : 0) + 1 + int(captive.size()) + int(manoeuvres.size()) + int(c.inverse.size()) + 1;
+  std::vector<const calibration::CaseSpec*> series;
+  if (cal)
+    for (const calibration::CaseSpec& cs : cal->cases)
+      if (cs.type == calibration::CaseSpec::Type::kTimeSeries) series.push_back(&cs);
+  const int total = (cal ? 1 : 0) + 1 + int(captive.size()) + int(series.size()) + int(manoeuvres.size()) +
+                    int(c.inverse.size()) + 1;
   Staging staging(o.out_dir, o.out_source, o.out_field);  // after the input checks: a bad campaign leaves no folder
   Progress progress(total, o.progress);
   Json warnings = Json::array();
@@ -1056,6 +1190,7 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
   Json calibration_json = nullptr;
   std::vector<std::pair<std::string, double>> fitted, no_effect;
   std::optional<Ship> ship;
+  bool constants_fitted = false;   // the ship carries the calibration's fitted constants
   std::string origin;
   if (cal) {
     progress.step("calibration " + c.calibration_file, true, [&]() {
@@ -1070,6 +1205,7 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
         // A constant the data do not reach keeps its start value (calibration::calibrated_theta).
         const std::vector<double> theta = calibration::calibrated_theta(r);
         ship = calibration::calibrated_ship(*cal, r, "dissel report (calibration " + c.calibration_file + ")", "report.json (/calibration)");
+        constants_fitted = true;
         // A constant with no effect on the data is not "fitted": it keeps its start, and says so.
         for (std::size_t k = 0; k < r.constants.size(); ++k)
           (r.constants[k].no_effect ? no_effect : fitted).emplace_back(pointer_of_constant(r.constants[k].name), theta[k]);
@@ -1129,6 +1265,25 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
   }
   const Json imo = c.imo.enabled ? imo_json(c.imo, ship->particulars.length_pp_m, manoeuvres, outcomes, first_imo) : Json(nullptr);
 
+  // A calibration's time series, measured against one run over each before and after the fit.
+  Json series_json = Json::array();
+  if (!series.empty()) {
+    std::vector<double> start;
+    for (const calibration::ConstantSpec& k : cal->constants) start.push_back(k.start);
+    const SimulationModel before = build_simulation_model(calibration::ship_with_constants(*cal, start));
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      Json j;
+      progress.step("time series " + series[i]->dataset + " (" + std::to_string(series[i]->history_time_s.size()) + " rows)",
+                    false, [&]() { j = run_series(*series[i], i, before, constants_fitted ? &model : nullptr, staging.dir()); });
+      for (const char* when : {"before", "after"})
+        if (j[when].is_object() && j[when]["status"] != "completed")
+          warnings.push_back("Time series " + series[i]->dataset + ": the run " +
+                             (std::string(when) == "before" ? "with the constants at their start" : "with the fitted constants") +
+                             " diverged: " + j[when]["message"].get<std::string>());
+      series_json.push_back(j);
+    }
+  }
+
   Json inverse_json = Json::array();
   for (const auto& inv : c.inverse) {
     Json j;
@@ -1166,6 +1321,7 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
               {"manoeuvres", manoeuvres_json},
               {"imo", imo},
               {"inverse", inverse_json},
+              {"time_series", series_json},
               {"calibration", calibration_json}};
     relativise_paths(report, rel);  // everything but the reproducibility record, added below
     report["reproducibility"] = {{"toolkit", "dissel"},

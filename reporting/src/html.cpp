@@ -392,6 +392,39 @@ void inverse_section(std::ostringstream& h, const Page& p) {
   }
 }
 
+// The calibration's time series (free-running data sets), each measured against one run over
+// the whole series before and after the fit. Absent from reports made without any.
+void series_section(std::ostringstream& h, const Page& p) {
+  if (!p.has("/time_series") || p.at("/time_series").empty()) return;
+  h << "<h2 id=\"time-series\">Time series of the calibration</h2>\n<p>Each free-running data set of the calibration, "
+       "measured against one run over the whole series from its first state under the measured rudder, with the "
+       "constants at their start and as fitted. The fit itself compares shorter segments, each from the measured state "
+       "at its start (docs/calibration.md); one run over the whole series also shows how far the model drifts from "
+       "the measurement when nothing resets it.</p>\n";
+  const Json& all = p.at("/time_series");
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::string b = "/time_series/" + std::to_string(i);
+    h << "<h3>" << p.str(b + "/data_set") << "</h3>\n<p>File " << p.str(b + "/file") << ": " << p.num(b + "/rows")
+      << " rows over " << p.num(b + "/duration_s") << " s. Start: " << p.str(b + "/start") << ".</p>\n";
+    h << "<table><tr><th class=\"t\">constants</th><th class=\"t\">run</th><th>heading samples</th>"
+         "<th>RMS heading error (deg)</th><th>largest heading error (deg)</th><th>position samples</th>"
+         "<th>RMS position error (m)</th><th>position error at the end (m)</th></tr>\n";
+    for (const char* when : {"before", "after"}) {
+      const std::string w = b + "/" + when;
+      h << "<tr><td class=\"t\">" << (std::string(when) == "before" ? "at their start" : "fitted") << "</td>";
+      if (p.at(w).is_null()) {
+        h << "<td class=\"t na\" colspan=\"7\">no usable fit</td></tr>\n";
+        continue;
+      }
+      h << "<td class=\"t\">" << p.str(w + "/status") << "</td><td>" << p.num(w + "/heading_samples") << "</td><td>"
+        << p.num(w + "/rms_heading_error_deg") << "</td><td>" << p.num(w + "/max_heading_error_deg") << "</td><td>"
+        << p.num(w + "/position_samples") << "</td><td>" << p.num(w + "/rms_position_error_m") << "</td><td>"
+        << p.num(w + "/final_position_error_m") << "</td></tr>\n";
+    }
+    h << "</table>\n<p>The rows: " << p.str(b + "/csv") << ".</p>\n" << p.figure(b + "/plot", "measured and predicted time series");
+  }
+}
+
 void calibration_section(std::ostringstream& h, const Page& p) {
   h << "<h2 id=\"calibration\">Calibration</h2>\n";
   if (p.at("/calibration").is_null()) {
@@ -467,7 +500,7 @@ void calibration_section(std::ostringstream& h, const Page& p) {
   for (auto it = rms.begin(); it != rms.end(); ++it) {
     const std::string q = "/calibration/rms_error_pct/" + json_pointer_token(it.key());
     const std::string z = "/calibration/rms_normalised_residual/" + json_pointer_token(it.key());
-    h << "<tr><td class=\"t\">" << escape(it.key()) << "</td><td>" << p.num(z + "/start") << "</td><td>" << p.num(z + "/fit")
+    h << "<tr><td class=\"t\">" << p.str(q + "/quantity") << "</td><td>" << p.num(z + "/start") << "</td><td>" << p.num(z + "/fit")
       << "</td><td>" << p.num(q + "/start") << "</td><td>" << p.num(q + "/fit") << "</td><td>" << p.num(q + "/left_out")
       << "</td></tr>\n";
   }
@@ -596,6 +629,7 @@ std::string render_report_html(const Json& report, const std::map<std::string, s
   manoeuvre_details(h, p, "zigzag");
   imo_section(h, p);
   inverse_section(h, p);
+  series_section(h, p);
   calibration_section(h, p);
   reproducibility_section(h, p);
   h << "</body>\n</html>\n";
