@@ -1047,6 +1047,38 @@ TEST_F(CliTest, SweepOfAReportCampaignIsOneReportPerVariant) {
   }
 }
 
+// A report campaign on a calibration is a calibration per variant: the sweep's value is set in
+// the calibration's ship after its overrides, and the fit starts from it. A twin time series
+// of the MMG KVLCC2 (a 20/20 zigzag, f_alpha 2.747 with its rudder of 0.0539 m^2) fitted on
+// a ship whose rudder is 0.06 m^2: the MMG rudder force goes with A_R f_alpha only, so the fit
+// must find f_alpha = 2.747 x 0.0539 / 0.06 = 2.4677.
+TEST_F(CliTest, SweepOfAReportOnACalibrationRefitsEachVariant) {
+  const std::string ship = project_path("data/ships/kvlcc2-l7.json");
+  const Result zz = dissel("zigzag " + quoted(ship) + " --speed-m-s 1.1725 --rudder-deg 20 --heading-deg 20 --duration-s 60 "
+                           "--integrator rk4 --time-step-s 0.05 --output-interval-s 0.5 --out zz");
+  ASSERT_EQ(zz.exit_code, 0) << zz.err;
+  write_text(dir_ / "cal.json", R"({"ship": )" + Json(ship).dump() + R"(,
+    "constants": [{"name": "/forces/rudder/mmg/f_alpha", "lower": 1.5, "upper": 4.5, "start": 2.0}],
+    "data": [{"type": "time_series", "name": "twin zigzag", "file": "zz/timeseries.csv", "speed_m_s": 1.1725,
+              "time_step_s": 0.05, "output_interval_s": 0.5, "channels": {"heading_deg": 0.1, "x_m": 0.02, "y_m": 0.02}}],
+    "optimizer": {"global": "none", "local": "LN_BOBYQA", "local_evaluations": 80},
+    "statistics": {"interval_basis": "stated", "cross_validation": "none"}})");
+  write_text(dir_ / "campaign.json", R"({"name": "refit per rudder area", "calibration": "cal.json"})");
+  write_text(dir_ / "s.json", R"({"manoeuvre": "report", "campaign": "campaign.json",
+    "axes": {"/rudders/0/area_m2": [0.0539, 0.06]},
+    "outputs": ["/calibration/constants/0/value", "/time_series/0/after/rms_heading_error_deg"]})");
+  const Result r = dissel("sweep s.json --out o --threads 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = sweep_rows(dir_ / "o" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_NEAR(std::stod(rows[0].at("/calibration/constants/0/value")), 2.747, 0.01);
+  EXPECT_NEAR(std::stod(rows[1].at("/calibration/constants/0/value")), 2.747 * 0.0539 / 0.06, 0.01);
+  for (const auto& row : rows) EXPECT_LT(std::stod(row.at("/time_series/0/after/rms_heading_error_deg")), 0.3);
+  // The variant's ship is the one the report shows.
+  const Json second = Json::parse(read_text(dir_ / "o" / "reports" / "00001" / "report.json"));
+  EXPECT_EQ(second["ship"]["rudders"][0]["area_m2"], 0.06) << second["ship"]["rudders"].dump();
+}
+
 #ifdef DISSEL_MPIEXEC
 // On two MPI ranks the cases are shared out and the tables are those of one process, byte
 // for byte.

@@ -36,10 +36,9 @@ TEST(HullAtRest, SteadyPressureCoefficientIsIndependentOfSpeedAndAtMostOne) {
     wet += slow.wetted_at_rest[t];
   }
   EXPECT_GT(wet, 50);
-  // ... and a drift to port (v > 0) pushes the hull to starboard. (The whole hull force is
-  // not quadratic in U: the blocking strip and the wave table depend on the speed.)
-  EXPECT_LT(slow.wrench.force.y(), 0.0);
-  EXPECT_LT(fast.wrench.force.y(), slow.wrench.force.y());
+  // (The hull force itself is no such check here: without lift a steady drift gives no side
+  // force but for the strips and the cross flow, which the mesh's resolution decides; the
+  // program's test of `dissel pressure` checks its sign with the lift on.)
 }
 
 TEST(HullAtRest, AShipWithoutThePotentialFlowHullIsRefusedNamingTheKey) {

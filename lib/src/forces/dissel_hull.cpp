@@ -1,4 +1,5 @@
 #include "dissel/forces/dissel_hull.h"
+#include "dissel/forces/dissel_hull_pressure.h"  // detail::lateral_normal
 
 #include <algorithm>
 #include <cstdint>

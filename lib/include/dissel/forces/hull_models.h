@@ -16,6 +16,7 @@
 #include "dissel/core/ship.h"
 #include "dissel/dynamics/state.h"
 #include "dissel/forces/dissel_hull.h"
+#include "dissel/forces/dissel_hull_evaluate.h"  // evaluate_hull<T> for any T
 #include "dissel/forces/kinematics.h"
 
 namespace dissel {
