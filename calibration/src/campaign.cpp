@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "dissel/core/error.h"
+#include "dissel/core/frames.h"
 #include "dissel/core/local_fit.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/inverse/inverse.h"
@@ -231,7 +232,7 @@ void read_manoeuvre_setup(const JsonObject& o, ManoeuvreSetup& s, const JsonObje
   if (auto v = get("duration_s")) s.duration_s = v->positive("a positive duration in s");
   if (auto v = get("output_interval_s")) s.output_interval_s = v->positive("a positive output interval in s");
   if (auto v = get("time_step_s")) s.integrator.time_step_s = v->positive("a positive time step in s");
-  if (auto v = get("integrator")) s.integrator.method = *enum_from_name<Integrator>(v->choice({"rk4", "dopri5"}));
+  if (auto v = get("integrator")) s.integrator.method = choice_of<Integrator>(*v);
   if (s.duration_s > 1e6) throw InputError(o.value().source(), o.pointer() + "/duration_s", "a duration up to 1e6 s", format_number(s.duration_s));
   if (s.duration_s / s.integrator.time_step_s > 1e7)
     throw InputError(o.value().source(), o.pointer() + "/time_step_s", "at most 1e7 steps per run",
@@ -677,13 +678,8 @@ Campaign parse_campaign_text(const std::string& text, const std::string& source,
     }
     overrides_text = v->json().dump();
   }
-  for (const auto& [key, value] : patches.values) {
-    const auto ptr = pointer_of(key, patches.source, key);
-    if (key.empty() || !c.ship_json.contains(ptr.parent_pointer()))
-      throw InputError(patches.source, key, "a pointer whose parent exists in the ship of " + source, quoted(key));
-    c.ship_json[ptr] = value;
-    overrides_text += "\n" + key + "=" + value.dump();
-  }
+  set_at_pointers(c.ship_json, patches.values, patches.source, "the ship of " + source);
+  for (const auto& [key, value] : patches.values) overrides_text += "\n" + key + "=" + value.dump();
   try {
     c.ship = parse_ship_json(c, c.ship_json, true);
   } catch (const InputError& e) {
@@ -1078,7 +1074,7 @@ std::pair<double, double> fit_column(const std::vector<double>& time, const std:
   for (std::size_t i = 0; i < column.size() && i < time.size(); ++i) {
     if (!std::isfinite(column[i])) continue;
     double x = column[i];
-    if (angle && !v.empty()) x += 2 * kPi * std::round((v.back() - x) / (2 * kPi));
+    if (angle && !v.empty()) x = nearest_turn(x, v.back());
     t.push_back(time[i]);
     v.push_back(x);
     raw.push_back(column[i]);

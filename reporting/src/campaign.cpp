@@ -94,7 +94,7 @@ ReportCampaign load_report_campaign(const std::string& path) {
     if (auto v = o.optional("time_step_s")) c.settings.time_step_s = v->in_range(0.0, 10.0, "an integration step in s, in (0, 10]");
     if (auto v = o.optional("output_interval_s"))
       c.settings.output_interval_s = v->in_range(0.0, 60.0, "an output interval in s, in (0, 60]");
-    if (auto v = o.optional("integrator")) c.settings.integrator = *enum_from_name<Integrator>(v->choice({"rk4", "dopri5"}));
+    if (auto v = o.optional("integrator")) c.settings.integrator = choice_of<Integrator>(*v);
     if (auto v = o.optional("approach_time_s"))
       c.settings.approach_time_s = v->in_range(0.0, 3600.0, "a straight approach before the execute in s, in (0, 3600]");
     if (auto v = o.optional("threads")) c.settings.threads = v->integer(0, 256, "a thread count (0: every core)");

@@ -29,6 +29,7 @@
 #include "dissel/manoeuvres/captive_cases.h"
 #include "dissel/calibration/campaign.h"
 #include "dissel/core/error.h"
+#include "dissel/core/frames.h"
 #include "dissel/core/interpolation.h"
 #include "dissel/geometry/hydrostatics.h"
 #include "dissel/inverse/inverse.h"
@@ -763,15 +764,14 @@ void finite_pairs(const std::vector<double>& a, const std::vector<double>& b, st
     if (std::isfinite(a[i]) && std::isfinite(b[i])) out_a.push_back(a[i]), out_b.push_back(b[i] * scale_b);
 }
 
-// The heading unwrapped (a measured heading wrapped to +-180 deg drawn as one curve) [deg].
+// The heading unwrapped (a measured heading wrapped to +-180 deg drawn as one curve) [deg];
+// an empty cell (NaN) stays empty.
 std::vector<double> unwrapped_deg(const std::vector<double>& rad) {
   std::vector<double> out;
-  double offset = 0, last = std::numeric_limits<double>::quiet_NaN();
+  double last = std::numeric_limits<double>::quiet_NaN();
   for (double v : rad) {
-    double d = v / kDeg;
-    if (std::isfinite(d) && std::isfinite(last)) offset -= 360.0 * std::round((d + offset - last) / 360.0);
-    out.push_back(std::isfinite(d) ? d + offset : d);
-    if (std::isfinite(d)) last = d + offset;
+    if (std::isfinite(v)) last = std::isfinite(last) ? nearest_turn(v, last) : v;
+    out.push_back(std::isfinite(v) ? last / kDeg : v);
   }
   return out;
 }
@@ -1062,21 +1062,12 @@ std::vector<std::pair<std::string, std::string>> relative_path_map(const std::ve
 
 // The campaign's ship file with `o.ship_patches` set in it.
 Ship patched_ship(const std::string& path, const RunOptions& o) {
-  if (o.ship_patches.empty()) return load_ship(path);
+  const calibration::ShipPatches& patches = o.ship_patches;
+  if (patches.values.empty()) return load_ship(path);
   const JsonDocument doc(read_file(path), path);
   Json j = doc.json();
-  for (const auto& [key, value] : o.ship_patches) {
-    Json::json_pointer ptr;
-    try {
-      ptr = Json::json_pointer(key);
-    } catch (const Json::exception&) {
-      throw InputError(o.patch_source, key, "a JSON pointer", "'" + key + "'");
-    }
-    if (key.empty() || !j.contains(ptr.parent_pointer()))
-      throw InputError(o.patch_source, key, "a pointer whose parent exists in the ship file " + path, "'" + key + "'");
-    j[ptr] = value;
-  }
-  return parse_ship_text(j.dump(2), path + " as " + o.patch_source + " sets it", fs::path(path).parent_path());
+  set_at_pointers(j, patches.values, patches.source, "the ship file " + path);
+  return parse_ship_text(j.dump(2), path + " as " + patches.source + " sets it", fs::path(path).parent_path());
 }
 
 }  // namespace
@@ -1127,7 +1118,7 @@ Outcome run_report(const ReportCampaign& c, const RunOptions& o) {
   std::optional<calibration::Campaign> cal;
   std::optional<Ship> given_ship;
   if (!c.calibration_file.empty()) {
-    cal = calibration::load_campaign(c.calibration_file, calibration::ShipPatches{o.ship_patches, o.patch_source});
+    cal = calibration::load_campaign(c.calibration_file, o.ship_patches);
     if (c.settings.threads != 0) cal->threads = c.settings.threads;
     add_input(cal->ship.hull_source.path);
   } else {

@@ -128,8 +128,7 @@ nlohmann::json run_report_case(const SweepPlan& plan, const SweepCase& c, const 
   o.out_field = "case " + std::to_string(c.index);
   o.command_line = "dissel sweep " + plan.source + " (case " + std::to_string(c.index) + ")";
   o.pdf = false;
-  o.ship_patches = plan.ship_patches[c.ship_variant];
-  o.patch_source = "the sweep " + plan.source + " (case " + std::to_string(c.index) + ")";
+  o.ship_patches = {plan.ship_patches[c.ship_variant], "the sweep " + plan.source + " (case " + std::to_string(c.index) + ")"};
   return report::run_report(*plan.campaign, o).report;
 }
 
@@ -241,7 +240,7 @@ SweepPlan read_sweep(const std::string& path) {
       plan.setup.duration_s = v->in_range(0.0, kMaxDurationS, "a positive duration after the execute in s, at most a day");
     if (auto v = s.optional("output_interval_s")) plan.setup.output_interval_s = v->positive("a positive interval in s");
     if (auto v = s.optional("time_step_s")) plan.setup.integrator.time_step_s = v->positive("a positive step in s");
-    if (auto v = s.optional("integrator")) plan.setup.integrator.method = *enum_from_name<Integrator>(v->choice({"dopri5", "rk4"}));
+    if (auto v = s.optional("integrator")) plan.setup.integrator.method = choice_of<Integrator>(*v);
     if (auto v = s.optional("tolerance"))
       apply_tolerance(plan.setup.integrator, v->number("a tolerance"), path, v->pointer(),
                       "\"integrator\": \"" + name_of(plan.setup.integrator.method) + "\"", "\"integrator\": \"dopri5\"");
@@ -322,11 +321,8 @@ SweepPlan read_sweep(const std::string& path) {
       if (std::find(plan.outputs.begin(), plan.outputs.end(), k) != plan.outputs.end()) e.fail("each output once");
       plan.outputs.push_back(k);
     }
-  }
-  const std::vector<std::string> known = is_report ? std::vector<std::string>{} : sweep_output_keys(plan.manoeuvre);
-  if (is_report) {
-    // read above
   } else if (auto o = top.optional("outputs")) {
+    const std::vector<std::string> known = sweep_output_keys(plan.manoeuvre);
     std::string list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
     const std::vector<JsonValue> outputs = o->array("a non-empty array of keys of the manoeuvre's result");
@@ -339,7 +335,7 @@ SweepPlan read_sweep(const std::string& path) {
       plan.outputs.push_back(k);
     }
   } else {
-    plan.outputs = known;
+    plan.outputs = sweep_output_keys(plan.manoeuvre);
   }
 
   // The ships: one per combination of the ship-file axes' values (the last axis fastest).

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dissel/core/error.h"
+#include "dissel/core/frames.h"
 #include "dissel/io/atomic_file.h"
 #include "dissel/io/csv.h"
 #include "dissel/io/text.h"
@@ -22,9 +23,8 @@ std::string where(const Track& t, std::size_t i, const char* column) {
 // Appends a heading [deg] to `heading_rad`, unwrapped: the heading is continuous, a file
 // may wrap it into (-180, 180].
 void push_unwrapped(std::vector<double>& heading_rad, double heading_deg) {
-  double h = heading_deg * kPi / 180.0;
-  if (!heading_rad.empty()) h += 2 * kPi * std::round((heading_rad.back() - h) / (2 * kPi));
-  heading_rad.push_back(h);
+  const double h = heading_deg * kPi / 180.0;
+  heading_rad.push_back(heading_rad.empty() ? h : nearest_turn(h, heading_rad.back()));
 }
 
 }  // namespace

@@ -246,7 +246,11 @@ bool JsonValue::boolean(const std::string& expected) const {
 }
 
 std::string JsonValue::choice(std::initializer_list<const char*> names) const {
-  const std::string what = "one of " + join(Keys(names.begin(), names.size()), ", ");
+  return choice(Keys(names.begin(), names.size()));
+}
+
+std::string JsonValue::choice(Keys names) const {
+  const std::string what = "one of " + join(names, ", ");
   std::string s = string(what);
   if (std::none_of(names.begin(), names.end(), [&](const char* n) { return s == n; })) {
     fail(what);
@@ -331,6 +335,21 @@ std::string JsonObject::exactly_one_of(std::initializer_list<const char*> altern
 
 std::string JsonObject::child_pointer(std::string_view key) const {
   return value_.pointer() + "/" + json_pointer_token(key);
+}
+
+void set_at_pointers(Json& json, const std::vector<std::pair<std::string, Json>>& values, const std::string& source,
+                     const std::string& what) {
+  for (const auto& [key, value] : values) {
+    Json::json_pointer ptr;
+    try {
+      ptr = Json::json_pointer(key);
+    } catch (const Json::exception&) {
+      throw InputError(source, key, "a JSON pointer (RFC 6901)", show_key(key));
+    }
+    if (key.empty() || !json.contains(ptr.parent_pointer()))
+      throw InputError(source, key, "a pointer whose parent exists in " + what, show_key(key));
+    json[ptr] = value;
+  }
 }
 
 }  // namespace dissel

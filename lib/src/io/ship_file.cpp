@@ -395,12 +395,6 @@ DisselHullOptions read_dissel_hull(const Object& o) {
   return d;
 }
 
-// A model choice by its name (core/model_choices.h); `v` has passed its choice() check.
-template <class E>
-E choice_of(const std::string& name) {
-  return *enum_from_name<E>(name);
-}
-
 HullForceSpec read_hull_forces(const Object& o) {
   HullForceSpec h;
   if (auto v = o.optional("model")) h.model = v->choice({"mmg", "none", "dissel"});
@@ -416,11 +410,11 @@ HullForceSpec read_hull_forces(const Object& o) {
 
 RudderModelSpec read_rudder_model(const Object& o) {
   RudderModelSpec r;
-  if (auto v = o.optional("model")) r.model = choice_of<RudderModel>(v->choice({"blocking", "low_aspect_lift", "mmg"}));
+  if (auto v = o.optional("model")) r.model = choice_of<RudderModel>(*v);
   const bool mmg = r.model == RudderModel::kMmg;
   // The MMG rudder has its own inflow model (epsilon, kappa and the propeller wash).
   refuse_without(o, "inflow", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
-  if (auto v = o.optional("inflow")) r.inflow = choice_of<RudderInflow>(v->choice({"slipstream", "actuator_disk"}));
+  if (auto v = o.optional("inflow")) r.inflow = choice_of<RudderInflow>(*v);
   refuse_without(o, "actuator_disk_kappa", !mmg && r.inflow == RudderInflow::kActuatorDisk,
                  "\"inflow\": \"actuator_disk\"");
   if (auto v = o.optional("actuator_disk_kappa")) {
@@ -429,10 +423,10 @@ RudderModelSpec read_rudder_model(const Object& o) {
   }
   refuse_without(o, "inflow_angle", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\"");
   if (auto v = o.optional("inflow_angle"))
-    r.inflow_angle = choice_of<RudderInflowAngle>(v->choice({"geometric", "hull_flow"}));
+    r.inflow_angle = choice_of<RudderInflowAngle>(*v);
   refuse_without(o, "normal_force_slope", r.model == RudderModel::kBlocking, "\"model\": \"blocking\"");
   if (auto v = o.optional("normal_force_slope"))
-    r.normal_force_slope = choice_of<NormalForceSlope>(v->choice({"flat_plate", "aspect_ratio"}));
+    r.normal_force_slope = choice_of<NormalForceSlope>(*v);
   refuse_without(o, "hull_interaction", !mmg, "\"model\": \"blocking\" or \"low_aspect_lift\" (MMG's has its own)");
   if (auto v = o.optional("hull_interaction")) {
     const Object h = v->object({"t_r", "a_h", "x_h_nd"});
@@ -497,7 +491,7 @@ VerticalDampingSpec read_vertical_damping(const Object& o) {
 
 HydrostaticsSpec read_hydrostatics(const Object& o) {
   HydrostaticsSpec h;
-  if (auto v = o.optional("model")) h.model = choice_of<HydrostaticsModel>(v->choice({"mesh", "linear"}));
+  if (auto v = o.optional("model")) h.model = choice_of<HydrostaticsModel>(*v);
   const bool linear = h.model == HydrostaticsModel::kLinear;
   struct Declared {
     const char* key;
@@ -566,7 +560,7 @@ ForcesSpec read_forces(const Object& o) {
                                                                                 : RadiationDampingModel::kNone;
   if (auto v = o.optional("radiation_damping")) {
     const Object r = v->object({"model"});
-    f.radiation_damping.model = choice_of<RadiationDampingModel>(r["model"].choice({"froude_krylov", "none"}));
+    f.radiation_damping.model = choice_of<RadiationDampingModel>(r["model"]);
     if (f.radiation_damping.model != RadiationDampingModel::kNone && f.hydrostatics.model != HydrostaticsModel::kMesh)
       r["model"].fail("\"none\" with linear hydrostatics (froude_krylov is computed from the hull mesh)");
   }

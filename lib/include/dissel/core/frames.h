@@ -10,6 +10,13 @@
 
 namespace dissel {
 
+// `angle_rad` moved by whole turns to within half a turn of `reference_rad`: a heading that a
+// file wraps into (-pi, pi] made continuous with the one before it.
+inline double nearest_turn(double angle_rad, double reference_rad) {
+  constexpr double kTurn = 2.0 * 3.14159265358979323846;
+  return angle_rad + kTurn * std::round((reference_rad - angle_rad) / kTurn);
+}
+
 template <typename T>
 Matrix3<T> rotation_from_euler(const T& roll, const T& pitch, const T& yaw) {
   using std::cos;

@@ -1,7 +1,8 @@
 // The model choices a ship file or a case makes by name ("model": "mmg", "inflow":
 // "actuator_disk", "integrator": "rk4"), as enums: the names are read and written at the
 // edges (io/ship_file.h, io/case_file.h, the program's flags), and the models compare enums.
-// Each enum's names are in the order of its values; name_of and enum_from_name convert.
+// Each enum's names are in the order of its values; name_of and enum_from_name convert, and
+// io/json_reader.h's choice_of reads one from a file with the names in its message.
 #pragma once
 
 #include <array>
@@ -34,31 +35,31 @@ template <class E>
 struct EnumNames;
 template <>
 struct EnumNames<RudderModel> {
-  static constexpr std::array<std::string_view, 3> names{"blocking", "low_aspect_lift", "mmg"};
+  static constexpr std::array<const char*, 3> names{"blocking", "low_aspect_lift", "mmg"};
 };
 template <>
 struct EnumNames<RudderInflow> {
-  static constexpr std::array<std::string_view, 2> names{"slipstream", "actuator_disk"};
+  static constexpr std::array<const char*, 2> names{"slipstream", "actuator_disk"};
 };
 template <>
 struct EnumNames<NormalForceSlope> {
-  static constexpr std::array<std::string_view, 2> names{"flat_plate", "aspect_ratio"};
+  static constexpr std::array<const char*, 2> names{"flat_plate", "aspect_ratio"};
 };
 template <>
 struct EnumNames<RudderInflowAngle> {
-  static constexpr std::array<std::string_view, 2> names{"geometric", "hull_flow"};
+  static constexpr std::array<const char*, 2> names{"geometric", "hull_flow"};
 };
 template <>
 struct EnumNames<HydrostaticsModel> {
-  static constexpr std::array<std::string_view, 2> names{"mesh", "linear"};
+  static constexpr std::array<const char*, 2> names{"mesh", "linear"};
 };
 template <>
 struct EnumNames<RadiationDampingModel> {
-  static constexpr std::array<std::string_view, 2> names{"froude_krylov", "none"};
+  static constexpr std::array<const char*, 2> names{"froude_krylov", "none"};
 };
 template <>
 struct EnumNames<Integrator> {
-  static constexpr std::array<std::string_view, 2> names{"rk4", "dopri5"};
+  static constexpr std::array<const char*, 2> names{"rk4", "dopri5"};
 };
 
 // The name a file uses for the choice.
@@ -71,7 +72,7 @@ std::string name_of(E e) {
 template <class E>
 std::optional<E> enum_from_name(std::string_view name) {
   for (std::size_t i = 0; i < EnumNames<E>::names.size(); ++i)
-    if (EnumNames<E>::names[i] == name) return static_cast<E>(i);
+    if (name == EnumNames<E>::names[i]) return static_cast<E>(i);
   return std::nullopt;
 }
 

@@ -39,6 +39,8 @@
 #include <utility>
 #include <vector>
 
+#include "dissel/core/model_choices.h"
+
 namespace dissel {
 
 struct JsonReadOptions {
@@ -118,6 +120,7 @@ class JsonValue {
   bool boolean(const std::string& expected) const;
   // One of a fixed list of names; the message lists them ("one of a, b, c").
   std::string choice(std::initializer_list<const char*> names) const;
+  std::string choice(std::span<const char* const> names) const;
   // The elements of an array, each with its own pointer ("/list/0", "/list/1", ...).
   std::vector<JsonValue> array(const std::string& expected) const;
   // An array of finite numbers; `element` is what one number is ("a time in s").
@@ -161,5 +164,17 @@ class JsonObject {
 };
 
 inline JsonValue JsonDocument::root() const { return JsonValue(*this, json_, ""); }
+
+// Sets each (JSON pointer, value) in `json` (a design sweep's variant of a ship file,
+// docs/sweep.md): every pointer below the root, its parent already in `json`. InputError
+// (source, the pointer, ...) otherwise, `what` naming the document in the message.
+void set_at_pointers(nlohmann::json& json, const std::vector<std::pair<std::string, nlohmann::json>>& values,
+                     const std::string& source, const std::string& what);
+
+// A model choice (core/model_choices.h) by its name: "one of" its names, in their order.
+template <class E>
+E choice_of(const JsonValue& value) {
+  return *enum_from_name<E>(value.choice(std::span<const char* const>(EnumNames<E>::names)));
+}
 
 }  // namespace dissel

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "dissel/calibration/campaign.h"
 #include "dissel/report/campaign.h"
 
 namespace dissel::report {
@@ -29,10 +30,9 @@ struct RunOptions {
   std::ostream* progress = nullptr;  // "[3/9] turning circle ... 4.2 s" lines; null: silent
   bool pdf = true;                   // print report.pdf when Chromium is installed
   // Values set in the campaign's ship (its ship file, or its calibration's ship after the
-  // calibration's ship_overrides) before anything runs: JSON pointer and value, with
-  // `patch_source` naming where they come from in messages (a sweep's case).
-  std::vector<std::pair<std::string, nlohmann::json>> ship_patches;
-  std::string patch_source;
+  // calibration's ship_overrides) before anything runs, with their source for messages (a
+  // sweep's case).
+  calibration::ShipPatches ship_patches;
 };
 
 struct Outcome {
